@@ -1,0 +1,42 @@
+// Shared helpers for the tests: small meshes written inline, temporary folders, real-data lookup.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "anatomesh/core/surface_mesh.h"
+
+namespace anatomesh::testing {
+
+// A fresh, empty folder under the system temp directory, removed when the object dies.
+class TemporaryDirectory {
+ public:
+  TemporaryDirectory();
+  ~TemporaryDirectory();
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// ../shared/data/<relative>, or an empty path when that file is absent (then GTEST_SKIP).
+std::filesystem::path shared_data(const std::string& relative);
+
+// Closed, outward-oriented test surfaces.
+SurfaceMesh make_tetrahedron();
+SurfaceMesh make_cube(double edge = 1.0);                       // 12 triangles
+SurfaceMesh make_icosphere(int subdivisions, double radius = 1.0);
+SurfaceMesh make_torus(int major_segments, int minor_segments, double major_radius, double minor_radius);
+// Open surfaces.
+SurfaceMesh make_grid(int cells_x, int cells_y, double cell = 1.0);  // flat square in z = 0
+// A corpus for mutation tests: every mesh above in a few sizes.
+std::vector<SurfaceMesh> mesh_corpus();
+
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+std::string read_text_file(const std::filesystem::path& path);
+
+}  // namespace anatomesh::testing
