@@ -1,0 +1,53 @@
+// Taubin's lambda|mu low-pass filter: removes marching-cubes staircases without shrinking the
+// object (G. Taubin, "A signal processing approach to fair surface design", SIGGRAPH 1995;
+// Frey 2004 §3.2).
+#pragma once
+
+#include <cstdint>
+
+#include "anatomesh/core/logger.h"
+#include "anatomesh/core/surface_mesh.h"
+
+namespace anatomesh {
+
+enum class SmoothingWeighting {
+  kUniform,          // w_ij = 1 / valence: the paper's choice
+  kInverseDistance,  // w_ij ∝ 1 / |x_j - x_i| (Fujiwara): less tangential drift on uneven meshes
+};
+
+struct SmoothingOptions {
+  int iterations = 50;      // λ|μ pairs; the paper uses 150 for raw voxel staircases. Range [0, 100000]
+  double lambda = 0.33;     // positive (shrinking) step, (0, 1)
+  double mu = -0.34;        // negative (inflating) step; must satisfy mu < -lambda for no shrinkage
+  SmoothingWeighting weighting = SmoothingWeighting::kUniform;
+  // Vertices tagged corner or required never move; boundary vertices are kept fixed unless this
+  // is false; vertices between triangles of different labels are kept when keep_label_interfaces.
+  bool keep_boundaries = true;
+  bool keep_label_interfaces = true;
+};
+
+struct SmoothingReport {
+  int iterations = 0;
+  std::size_t moved_vertex_count = 0;   // vertices free to move
+  std::size_t fixed_vertex_count = 0;   // corners, required, boundary and interface vertices
+  double volume_before_mm3 = 0.0;       // signed enclosed volume (meaningful for closed surfaces)
+  double volume_after_mm3 = 0.0;
+  double volume_change_percent = 0.0;
+  double max_displacement_mm = 0.0;
+  double mean_displacement_mm = 0.0;
+  // Mean angle (degrees) between the normals of adjacent triangles: the staircase roughness.
+  double roughness_before_deg = 0.0;
+  double roughness_after_deg = 0.0;
+  double seconds = 0.0;
+};
+
+// Smooths the positions of `mesh` in place; topology and labels are untouched.
+// Throws Error when the options are out of range (e.g. lambda <= 0 or mu >= -lambda).
+SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options, const Logger& logger = null_logger());
+
+// Signed volume enclosed by a closed, outward surface (divergence theorem), mm³.
+double enclosed_volume(const SurfaceMesh& mesh);
+// Mean angle between the normals of edge-adjacent triangles, degrees.
+double mean_dihedral_deviation_deg(const SurfaceMesh& mesh);
+
+}  // namespace anatomesh

@@ -1,0 +1,177 @@
+// Taubin lambda|mu smoothing over first-ring neighbourhoods stored as compressed rows.
+#include "anatomesh/smoothing/taubin_smoothing.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/timer.h"
+
+namespace anatomesh {
+namespace {
+
+// First rings as compressed rows: neighbours of v are neighbour[start[v] .. start[v+1]).
+struct Rings {
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> neighbour;
+};
+
+Rings build_rings(const SurfaceMesh& mesh) {
+  Rings rings;
+  const std::uint32_t vertex_slots = mesh.vertex_slot_count();
+  rings.start.assign(vertex_slots + 1, 0);
+  rings.neighbour.reserve(3 * static_cast<std::size_t>(mesh.triangle_count()) + 64);
+  for (std::uint32_t v = 0; v < vertex_slots; ++v) {
+    rings.start[v] = static_cast<std::uint32_t>(rings.neighbour.size());
+    const VertexId vertex(v);
+    if (!mesh.is_vertex_alive(vertex)) continue;
+    mesh.for_each_corner_around(vertex, [&](Corner c) { rings.neighbour.push_back(mesh.vertex(SurfaceMesh::next(c)).index()); });
+    if (mesh.is_boundary_vertex(vertex)) {
+      rings.neighbour.push_back(mesh.vertex(SurfaceMesh::prev(mesh.vertex_corner(vertex))).index());
+    }
+  }
+  rings.start[vertex_slots] = static_cast<std::uint32_t>(rings.neighbour.size());
+  return rings;
+}
+
+std::vector<std::uint8_t> fixed_vertices(const SurfaceMesh& mesh, const SmoothingOptions& options) {
+  std::vector<std::uint8_t> fixed(mesh.vertex_slot_count(), 0);
+  std::uint8_t fixing_tags = kVertexCorner | kVertexRequired | kVertexNonManifold;
+  if (options.keep_boundaries) fixing_tags |= kVertexBoundary;
+  for (std::uint32_t v = 0; v < mesh.vertex_slot_count(); ++v) {
+    const VertexId vertex(v);
+    if (!mesh.is_vertex_alive(vertex)) {
+      fixed[v] = 1;
+      continue;
+    }
+    if (mesh.vertex_tags(vertex) & fixing_tags) fixed[v] = 1;
+    // Ridge vertices are kept here; moving them along their ridge needs the feature tangents
+    // of the features stage, and keeping them is the safe reading of "features preserved".
+    if (mesh.vertex_tags(vertex) & kVertexRidge) fixed[v] = 1;
+  }
+  if (options.keep_label_interfaces) {
+    for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+      const TriangleId triangle(t);
+      if (!mesh.is_triangle_alive(triangle)) continue;
+      for (int i = 0; i < 3; ++i) {
+        const Corner c = SurfaceMesh::corner(triangle, i);
+        const Corner o = mesh.opposite(c);
+        if (o.valid() && mesh.label(SurfaceMesh::triangle_of(o)) != mesh.label(triangle)) {
+          fixed[mesh.vertex(SurfaceMesh::next(c)).index()] = 1;
+          fixed[mesh.vertex(SurfaceMesh::prev(c)).index()] = 1;
+        }
+      }
+    }
+  }
+  return fixed;
+}
+
+// One Laplacian step x ← x + factor · Σ w_ij (x_j − x_i) with normalised weights.
+void laplacian_step(const Rings& rings, const std::vector<std::uint8_t>& fixed, SmoothingWeighting weighting,
+                    double factor, const std::vector<Vector3>& from, std::vector<Vector3>& to) {
+  const std::size_t vertex_slots = fixed.size();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex_slots, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      const Vector3& x = from[v];
+      if (fixed[v] || rings.start[v] == rings.start[v + 1]) {
+        to[v] = x;
+        continue;
+      }
+      Vector3 sum;
+      double weight_sum = 0.0;
+      for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) {
+        const Vector3 difference = from[rings.neighbour[k]] - x;
+        double weight = 1.0;
+        if (weighting == SmoothingWeighting::kInverseDistance) {
+          const double length = norm(difference);
+          weight = length > 0.0 ? 1.0 / length : 0.0;
+        }
+        sum += weight * difference;
+        weight_sum += weight;
+      }
+      to[v] = weight_sum > 0.0 ? x + (factor / weight_sum) * sum : x;
+    }
+  });
+}
+
+}  // namespace
+
+double enclosed_volume(const SurfaceMesh& mesh) {
+  double six_volume = 0.0;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    const TriangleId triangle(t);
+    if (!mesh.is_triangle_alive(triangle)) continue;
+    const auto v = mesh.triangle(triangle);
+    six_volume += dot(mesh.position(VertexId(v[0])), cross(mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))));
+  }
+  return six_volume / 6.0;
+}
+
+double mean_dihedral_deviation_deg(const SurfaceMesh& mesh) {
+  double angle_sum = 0.0;
+  std::size_t edge_count = 0;
+  for (std::uint32_t c = 0; c < 3 * mesh.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    const Corner o = mesh.opposite(corner);
+    if (!o.valid() || o.index() < c || !mesh.is_triangle_alive(SurfaceMesh::triangle_of(corner))) continue;
+    const Vector3 n0 = normalized(mesh.triangle_normal_unnormalized(SurfaceMesh::triangle_of(corner)));
+    const Vector3 n1 = normalized(mesh.triangle_normal_unnormalized(SurfaceMesh::triangle_of(o)));
+    angle_sum += std::acos(std::clamp(dot(n0, n1), -1.0, 1.0));
+    ++edge_count;
+  }
+  return edge_count ? angle_sum / edge_count * 180.0 / std::acos(-1.0) : 0.0;
+}
+
+SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options, const Logger& logger) {
+  if (options.iterations < 0) throw Error("smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
+  if (!(options.lambda > 0.0 && options.lambda < 1.0)) {
+    throw Error("smooth: lambda must be in (0, 1), got " + std::to_string(options.lambda));
+  }
+  if (!(options.mu < -options.lambda && options.mu > -1.0)) {
+    throw Error("smooth: mu must satisfy -1 < mu < -lambda (Taubin's non-shrinking condition), got mu = " +
+                std::to_string(options.mu) + " with lambda = " + std::to_string(options.lambda));
+  }
+  const Stopwatch stopwatch;
+  SmoothingReport report;
+  report.iterations = options.iterations;
+  report.volume_before_mm3 = enclosed_volume(mesh);
+  report.roughness_before_deg = mean_dihedral_deviation_deg(mesh);
+
+  const Rings rings = build_rings(mesh);
+  const std::vector<std::uint8_t> fixed = fixed_vertices(mesh, options);
+  for (std::uint32_t v = 0; v < fixed.size(); ++v) {
+    if (!mesh.is_vertex_alive(VertexId(v))) continue;
+    (fixed[v] ? report.fixed_vertex_count : report.moved_vertex_count) += 1;
+  }
+  std::vector<Vector3> current(mesh.positions().begin(), mesh.positions().end());
+  const std::vector<Vector3> original = current;
+  std::vector<Vector3> scratch(current.size());
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    laplacian_step(rings, fixed, options.weighting, options.lambda, current, scratch);
+    laplacian_step(rings, fixed, options.weighting, options.mu, scratch, current);
+  }
+  double displacement_sum = 0.0;
+  for (std::uint32_t v = 0; v < current.size(); ++v) {
+    if (!mesh.is_vertex_alive(VertexId(v))) continue;
+    const double moved = distance(current[v], original[v]);
+    report.max_displacement_mm = std::max(report.max_displacement_mm, moved);
+    displacement_sum += moved;
+    mesh.set_position(VertexId(v), current[v]);
+  }
+  if (mesh.vertex_count() > 0) report.mean_displacement_mm = displacement_sum / mesh.vertex_count();
+  report.volume_after_mm3 = enclosed_volume(mesh);
+  if (report.volume_before_mm3 != 0.0) {
+    report.volume_change_percent = 100.0 * (report.volume_after_mm3 - report.volume_before_mm3) / std::abs(report.volume_before_mm3);
+  }
+  report.roughness_after_deg = mean_dihedral_deviation_deg(mesh);
+  report.seconds = stopwatch.seconds();
+  logger.info("smooth: " + std::to_string(options.iterations) + " lambda|mu iterations, volume change " +
+              std::to_string(report.volume_change_percent) + " %");
+  return report;
+}
+
+}  // namespace anatomesh

@@ -1,0 +1,1 @@
+anatomesh_add_test(smoothing_tests SOURCES taubin_smoothing_test.cpp LIBRARIES anatomesh_smoothing)

@@ -1,0 +1,80 @@
+// Tests that Taubin smoothing removes noise without shrinking and keeps fixed vertices fixed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/smoothing/taubin_smoothing.h"
+#include "test_support.h"
+
+namespace anatomesh {
+namespace {
+
+SurfaceMesh noisy_sphere(double amplitude) {
+  SurfaceMesh sphere = testing::make_icosphere(4, 10.0);
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> noise(-amplitude, amplitude);
+  for (std::uint32_t v = 0; v < sphere.vertex_slot_count(); ++v) {
+    const Vector3 p = sphere.position(VertexId(v));
+    sphere.set_position(VertexId(v), p * (1.0 + noise(generator) / 10.0));
+  }
+  return sphere;
+}
+
+TEST(TaubinSmoothing, RemovesNoiseWithoutShrinking) {
+  SurfaceMesh sphere = noisy_sphere(0.3);
+  const SmoothingReport report = smooth_taubin(sphere, {.iterations = 30});
+  EXPECT_LT(report.roughness_after_deg, 0.6 * report.roughness_before_deg);
+  EXPECT_LT(std::abs(report.volume_change_percent), 1.0);
+  // Radii stay near 10 (a plain Laplacian of this strength would shrink the sphere visibly).
+  double radius_sum = 0.0;
+  for (std::uint32_t v = 0; v < sphere.vertex_slot_count(); ++v) radius_sum += norm(sphere.position(VertexId(v)));
+  EXPECT_NEAR(radius_sum / sphere.vertex_slot_count(), 10.0, 0.1);
+  EXPECT_GT(report.max_displacement_mm, 0.0);
+  EXPECT_EQ(sphere.validate(), "");
+}
+
+TEST(TaubinSmoothing, InverseDistanceWeightsAlsoSmooth) {
+  SurfaceMesh sphere = noisy_sphere(0.3);
+  const SmoothingReport report = smooth_taubin(sphere, {.iterations = 30, .weighting = SmoothingWeighting::kInverseDistance});
+  EXPECT_LT(report.roughness_after_deg, 0.6 * report.roughness_before_deg);
+  EXPECT_LT(std::abs(report.volume_change_percent), 1.0);
+}
+
+TEST(TaubinSmoothing, KeepsBoundaryCornerAndLabelInterfaceVertices) {
+  SurfaceMesh grid = testing::make_grid(6, 6);  // labels 1 | 2 split at x = 3
+  std::mt19937 generator(3);
+  std::uniform_real_distribution<double> noise(-0.2, 0.2);
+  for (std::uint32_t v = 0; v < grid.vertex_slot_count(); ++v) {
+    Vector3 p = grid.position(VertexId(v));
+    p.z = noise(generator);
+    grid.set_position(VertexId(v), p);
+  }
+  grid.set_vertex_tags(VertexId(8), grid.vertex_tags(VertexId(8)) | kVertexCorner);
+  const SurfaceMesh before = grid;
+  smooth_taubin(grid, {.iterations = 10});
+  for (std::uint32_t v = 0; v < grid.vertex_slot_count(); ++v) {
+    const Vector3 p = before.position(VertexId(v));
+    const bool boundary = before.vertex_tags(VertexId(v)) & kVertexBoundary;
+    const bool interface = std::abs(p.x - 3.0) < 1e-12;
+    if (boundary || interface || v == 8) {
+      EXPECT_EQ(grid.position(VertexId(v)), p) << "vertex " << v;
+    }
+  }
+  EXPECT_NE(grid.position(VertexId(9)), before.position(VertexId(9)));
+}
+
+TEST(TaubinSmoothing, RejectsShrinkingParameters) {
+  SurfaceMesh sphere = testing::make_icosphere(1);
+  EXPECT_THROW(smooth_taubin(sphere, {.lambda = 0.5, .mu = -0.4}), Error);
+  EXPECT_THROW(smooth_taubin(sphere, {.lambda = 0.0}), Error);
+  EXPECT_THROW(smooth_taubin(sphere, {.iterations = -1}), Error);
+}
+
+TEST(TaubinSmoothing, EnclosedVolumeOfCube) {
+  EXPECT_NEAR(enclosed_volume(testing::make_cube(2.0)), 8.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace anatomesh
