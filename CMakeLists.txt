@@ -35,6 +35,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
 
 # Stages, in data-flow order; every one depends only on core and stages above it.
 set(ANATOMESH_MODULES
