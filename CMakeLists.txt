@@ -42,7 +42,12 @@ find_package(fmt REQUIRED)
 set(ANATOMESH_MODULES
   core mesh_io image_io extraction features smoothing verification simplification
   metric support remeshing volume)
+# Developers may leave modules out of a build tree while they are being rewritten.
+set(ANATOMESH_SKIP_MODULES "" CACHE STRING "Modules not to configure (semicolon list)")
 foreach(module IN LISTS ANATOMESH_MODULES)
+  if(module IN_LIST ANATOMESH_SKIP_MODULES)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/modules/${module}/CMakeLists.txt)
     add_subdirectory(modules/${module})
   endif()

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -38,62 +39,97 @@ Rings build_rings(const SurfaceMesh& mesh) {
   return rings;
 }
 
-std::vector<std::uint8_t> fixed_vertices(const SurfaceMesh& mesh, const SmoothingOptions& options) {
-  std::vector<std::uint8_t> fixed(mesh.vertex_slot_count(), 0);
-  std::uint8_t fixing_tags = kVertexCorner | kVertexRequired | kVertexNonManifold;
-  if (options.keep_boundaries) fixing_tags |= kVertexBoundary;
-  for (std::uint32_t v = 0; v < mesh.vertex_slot_count(); ++v) {
-    const VertexId vertex(v);
-    if (!mesh.is_vertex_alive(vertex)) {
-      fixed[v] = 1;
+enum class Motion : std::uint8_t { kFree, kFixed, kAlongLine };
+
+struct VertexMotion {
+  std::vector<Motion> motion;
+  std::vector<std::array<std::uint32_t, 2>> line_ends;  // for kAlongLine: the two line neighbours
+};
+
+// Free vertices follow the Laplacian; vertices on exactly one feature line (a ridge, or a
+// boundary / label interface the options let move) slide along it; corners, required,
+// non-manifold vertices, line ends and junctions stay.
+VertexMotion classify_vertices(const SurfaceMesh& mesh, const SmoothingOptions& options) {
+  VertexMotion result;
+  const std::uint32_t vertex_slots = mesh.vertex_slot_count();
+  result.motion.assign(vertex_slots, Motion::kFree);
+  result.line_ends.assign(vertex_slots, {0, 0});
+  std::vector<std::uint8_t> line_count(vertex_slots, 0);
+  std::vector<std::uint8_t> kept(vertex_slots, 0);
+  for (std::uint32_t c = 0; c < 3 * mesh.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    const TriangleId t = SurfaceMesh::triangle_of(corner);
+    if (!mesh.is_triangle_alive(t)) continue;
+    const Corner o = mesh.opposite(corner);
+    if (o.valid() && o.index() < c) continue;  // each edge once
+    const std::uint8_t tags = mesh.edge_tags(corner);
+    const bool boundary = !o.valid();
+    const bool interface = !boundary && mesh.label(SurfaceMesh::triangle_of(o)) != mesh.label(t);
+    const std::uint32_t a = mesh.vertex(SurfaceMesh::next(corner)).index();
+    const std::uint32_t b = mesh.vertex(SurfaceMesh::prev(corner)).index();
+    if ((boundary && options.keep_boundaries) || (interface && options.keep_label_interfaces)) {
+      kept[a] = kept[b] = 1;
       continue;
     }
-    if (mesh.vertex_tags(vertex) & fixing_tags) fixed[v] = 1;
-    // Ridge vertices are kept here; moving them along their ridge needs the feature tangents
-    // of the features stage, and keeping them is the safe reading of "features preserved".
-    if (mesh.vertex_tags(vertex) & kVertexRidge) fixed[v] = 1;
-  }
-  if (options.keep_label_interfaces) {
-    for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
-      const TriangleId triangle(t);
-      if (!mesh.is_triangle_alive(triangle)) continue;
-      for (int i = 0; i < 3; ++i) {
-        const Corner c = SurfaceMesh::corner(triangle, i);
-        const Corner o = mesh.opposite(c);
-        if (o.valid() && mesh.label(SurfaceMesh::triangle_of(o)) != mesh.label(triangle)) {
-          fixed[mesh.vertex(SurfaceMesh::next(c)).index()] = 1;
-          fixed[mesh.vertex(SurfaceMesh::prev(c)).index()] = 1;
-        }
-      }
+    if (!(boundary || interface || (tags & (kEdgeRidge | kEdgeRequired)))) continue;
+    for (auto [v, w] : {std::pair{a, b}, std::pair{b, a}}) {
+      if (line_count[v] < 2) result.line_ends[v][line_count[v]] = w;
+      if (line_count[v] < 255) ++line_count[v];
     }
   }
-  return fixed;
+  const std::uint8_t fixing_tags = kVertexCorner | kVertexRequired | kVertexNonManifold;
+  for (std::uint32_t v = 0; v < vertex_slots; ++v) {
+    const VertexId vertex(v);
+    if (!mesh.is_vertex_alive(vertex) || kept[v] || (mesh.vertex_tags(vertex) & fixing_tags)) {
+      result.motion[v] = Motion::kFixed;
+    } else if (line_count[v] == 2) {
+      result.motion[v] = Motion::kAlongLine;
+    } else if (line_count[v] != 0) {
+      result.motion[v] = Motion::kFixed;  // the end of a line, or where lines meet
+    }
+  }
+  return result;
 }
 
-// One Laplacian step x ← x + factor · Σ w_ij (x_j − x_i) with normalised weights.
-void laplacian_step(const Rings& rings, const std::vector<std::uint8_t>& fixed, SmoothingWeighting weighting,
-                    double factor, const std::vector<Vector3>& from, std::vector<Vector3>& to) {
-  const std::size_t vertex_slots = fixed.size();
+// One Laplacian step x ← x + factor · Σ w_ij (x_j − x_i) with normalised weights; on a line the
+// step uses the two line neighbours and is projected on the line's direction.
+void laplacian_step(const Rings& rings, const VertexMotion& motion, SmoothingWeighting weighting, double factor,
+                    const std::vector<Vector3>& from, std::vector<Vector3>& to) {
+  const std::size_t vertex_slots = motion.motion.size();
+  auto weight_of = [weighting](const Vector3& difference) {
+    if (weighting == SmoothingWeighting::kUniform) return 1.0;
+    const double length = norm(difference);
+    return length > 0.0 ? 1.0 / length : 0.0;
+  };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertex_slots, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t v = range.begin(); v != range.end(); ++v) {
       const Vector3& x = from[v];
-      if (fixed[v] || rings.start[v] == rings.start[v + 1]) {
-        to[v] = x;
-        continue;
-      }
-      Vector3 sum;
-      double weight_sum = 0.0;
-      for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) {
-        const Vector3 difference = from[rings.neighbour[k]] - x;
-        double weight = 1.0;
-        if (weighting == SmoothingWeighting::kInverseDistance) {
-          const double length = norm(difference);
-          weight = length > 0.0 ? 1.0 / length : 0.0;
+      switch (motion.motion[v]) {
+        case Motion::kFixed:
+          to[v] = x;
+          break;
+        case Motion::kAlongLine: {
+          const Vector3& p0 = from[motion.line_ends[v][0]];
+          const Vector3& p1 = from[motion.line_ends[v][1]];
+          const double w0 = weight_of(p0 - x), w1 = weight_of(p1 - x);
+          const Vector3 step = w0 + w1 > 0.0 ? (w0 * (p0 - x) + w1 * (p1 - x)) / (w0 + w1) : Vector3{};
+          const Vector3 tangent = normalized(p1 - p0);
+          to[v] = x + (factor * dot(step, tangent)) * tangent;
+          break;
         }
-        sum += weight * difference;
-        weight_sum += weight;
+        case Motion::kFree: {
+          Vector3 sum;
+          double weight_sum = 0.0;
+          for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) {
+            const Vector3 difference = from[rings.neighbour[k]] - x;
+            const double weight = weight_of(difference);
+            sum += weight * difference;
+            weight_sum += weight;
+          }
+          to[v] = weight_sum > 0.0 ? x + (factor / weight_sum) * sum : x;
+          break;
+        }
       }
-      to[v] = weight_sum > 0.0 ? x + (factor / weight_sum) * sum : x;
     }
   });
 }
@@ -142,17 +178,21 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   report.roughness_before_deg = mean_dihedral_deviation_deg(mesh);
 
   const Rings rings = build_rings(mesh);
-  const std::vector<std::uint8_t> fixed = fixed_vertices(mesh, options);
-  for (std::uint32_t v = 0; v < fixed.size(); ++v) {
+  const VertexMotion motion = classify_vertices(mesh, options);
+  for (std::uint32_t v = 0; v < motion.motion.size(); ++v) {
     if (!mesh.is_vertex_alive(VertexId(v))) continue;
-    (fixed[v] ? report.fixed_vertex_count : report.moved_vertex_count) += 1;
+    switch (motion.motion[v]) {
+      case Motion::kFixed: ++report.fixed_vertex_count; break;
+      case Motion::kAlongLine: ++report.line_vertex_count; break;
+      case Motion::kFree: ++report.moved_vertex_count; break;
+    }
   }
   std::vector<Vector3> current(mesh.positions().begin(), mesh.positions().end());
   const std::vector<Vector3> original = current;
   std::vector<Vector3> scratch(current.size());
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
-    laplacian_step(rings, fixed, options.weighting, options.lambda, current, scratch);
-    laplacian_step(rings, fixed, options.weighting, options.mu, scratch, current);
+    laplacian_step(rings, motion, options.weighting, options.lambda, current, scratch);
+    laplacian_step(rings, motion, options.weighting, options.mu, scratch, current);
   }
   double displacement_sum = 0.0;
   for (std::uint32_t v = 0; v < current.size(); ++v) {

@@ -20,8 +20,10 @@ struct SmoothingOptions {
   double lambda = 0.33;     // positive (shrinking) step, (0, 1)
   double mu = -0.34;        // negative (inflating) step; must satisfy mu < -lambda for no shrinkage
   SmoothingWeighting weighting = SmoothingWeighting::kUniform;
-  // Vertices tagged corner or required never move; boundary vertices are kept fixed unless this
-  // is false; vertices between triangles of different labels are kept when keep_label_interfaces.
+  // Vertices tagged corner, required or non-manifold never move. Vertices on one ridge line
+  // (edges tagged kEdgeRidge, e.g. by detect_features) move only along it. Boundary and label-
+  // interface vertices are kept fixed by these two switches; when a switch is off they slide
+  // along their line like ridge vertices. Line ends and junctions never move.
   bool keep_boundaries = true;
   bool keep_label_interfaces = true;
 };
@@ -29,7 +31,8 @@ struct SmoothingOptions {
 struct SmoothingReport {
   int iterations = 0;
   std::size_t moved_vertex_count = 0;   // vertices free to move
-  std::size_t fixed_vertex_count = 0;   // corners, required, boundary and interface vertices
+  std::size_t line_vertex_count = 0;    // vertices sliding along a ridge, boundary or interface
+  std::size_t fixed_vertex_count = 0;   // corners, required, kept boundary / interface vertices
   double volume_before_mm3 = 0.0;       // signed enclosed volume (meaningful for closed surfaces)
   double volume_after_mm3 = 0.0;
   double volume_change_percent = 0.0;

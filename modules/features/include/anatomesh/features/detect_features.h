@@ -1,0 +1,42 @@
+// Detection of the feature lines every later stage must keep (Frey 2004 §3.1): ridges (dihedral
+// angle above a threshold), boundary curves, label interfaces, and the corners where they meet.
+#pragma once
+
+#include <cstddef>
+
+#include "anatomesh/core/surface_mesh.h"
+
+namespace anatomesh {
+
+struct FeatureOptions {
+  // An edge is a ridge when the angle between the normals of its two triangles exceeds this
+  // (degrees, (0, 180)); 45° follows MMG's default -ar and keeps voxel staircases (90° steps
+  // smoothed away first) from being taken for ridges after smoothing.
+  double ridge_angle_deg = 45.0;
+  // A feature vertex with exactly two feature edges is a corner when those edges turn by more
+  // than this (degrees): the line has a kink that must not be smoothed away.
+  double corner_angle_deg = 60.0;
+};
+
+struct FeatureReport {
+  std::size_t ridge_edge_count = 0;
+  std::size_t boundary_edge_count = 0;
+  std::size_t label_interface_edge_count = 0;
+  std::size_t ridge_vertex_count = 0;   // vertices on a feature line (ridge, boundary or interface)
+  std::size_t corner_vertex_count = 0;  // line ends, junctions of three or more lines, sharp turns
+};
+
+// Clears and recomputes the ridge / corner tags (vertex) and ridge / boundary / label-interface
+// tags (edge). Required tags are kept. Vertices on a boundary or interface line are also tagged
+// kVertexRidge: "moves only along its line" is the same rule for all three kinds.
+FeatureReport detect_features(SurfaceMesh& mesh, const FeatureOptions& options);
+
+// The other ends of the feature edges (ridge, boundary, interface, required) at v; writes up to
+// `capacity` of them to `out` and returns how many there are (2 on a plain line).
+int feature_line_neighbours(const SurfaceMesh& mesh, VertexId v, VertexId* out, int capacity);
+
+// Tangent of the feature line through a ridge vertex (unit), or zero when the vertex is not
+// on exactly one line: the direction along which smoothing may move it.
+Vector3 feature_tangent(const SurfaceMesh& mesh, VertexId v);
+
+}  // namespace anatomesh

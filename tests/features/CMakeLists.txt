@@ -1,0 +1,1 @@
+anatomesh_add_test(features_tests SOURCES detect_features_test.cpp LIBRARIES anatomesh_features anatomesh_smoothing)
