@@ -25,7 +25,7 @@ option(ANATOMESH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 # Warnings for our own targets only; foreign headers are included as SYSTEM.
 add_library(anatomesh_warnings INTERFACE)
-target_compile_options(anatomesh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+target_compile_options(anatomesh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-missing-field-initializers)
 
 # Common dependencies found once.  ITK is found only inside modules/image_io, because
 # include(${ITK_USE_FILE}) leaks include paths that shadow VTK's headers.

@@ -1,0 +1,35 @@
+// Prints the paper's Table I for given surfaces: np, ne of the input, npg, neg of the geometric
+// mesh, ε, time.  Usage: simplify_table RELATIVE_EPSILON FILE...
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/simplification/simplify.h"
+
+int main(int argc, char** argv) {
+  using namespace anatomesh;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: simplify_table RELATIVE_EPSILON FILE...\n");
+    return 2;
+  }
+  const double relative = std::atof(argv[1]);
+  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | refusals (top) |\n|---|---|---|---|---|---|---|---|\n");
+  for (int i = 2; i < argc; ++i) {
+    try {
+      SurfaceMesh mesh = read_surface(argv[i]);
+      const auto np = mesh.vertex_count(), ne = mesh.triangle_count();
+      const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative});
+      std::size_t top = 0;
+      for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
+        if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;
+      }
+      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %s %zu |\n", argv[i], np, ne, report.hausdorff_mm,
+                  report.output_vertex_count, report.output_triangle_count, report.seconds,
+                  std::string(simplify_refusal_name(static_cast<SimplifyRefusal>(top))).c_str(), report.refusal_counts[top]);
+    } catch (const std::exception& error) {
+      std::printf("| %s | failed: %s |\n", argv[i], error.what());
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,643 @@
+// The simplifier: a priority queue of edge collapses (shortest first), then flips and vertex
+// relocation, every change checked against the frozen input surface in both directions.
+//
+// Two-sided envelope, as METHOD.md §2 allows ("an exact check against the original points that
+// each triangle covers"):
+//  * input → result: every input vertex and every input triangle centroid is a sample attached
+//    to one current triangle; an operation must re-attach the samples of the triangles it changes
+//    to a triangle within ε;
+//  * result → input: every changed triangle is sampled on a barycentric grid and each sample must
+//    lie within ε of the input, found by walking over the input's triangle adjacency from a nearby
+//    input triangle (a local search: it can only over-estimate distances, so it errs on the side
+//    of refusing).
+// The final verdict on the result comes from the verification module, independently.
+#include "anatomesh/simplification/simplify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <vector>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/timer.h"
+#include "anatomesh/core/topology.h"
+#include "triangle_geometry.h"
+
+namespace anatomesh {
+namespace {
+
+using M = SurfaceMesh;
+using simplification::squared_distance_to_triangle;
+using simplification::triangle_quality;
+using simplification::triangles_overlap;
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabelInterface | kEdgeRequired;
+
+// The frozen input surface.
+struct Reference {
+  std::vector<Vector3> positions;
+  std::vector<TriangleVertices> triangles;
+  std::vector<std::array<std::uint32_t, 3>> neighbours;  // across each edge, kNone on a boundary
+  std::vector<Vector3> vertex_normals;                   // area-weighted
+  // Triangles around each vertex (compressed rows): a feature vertex has one normal per side.
+  std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;
+
+  double squared_distance(const Vector3& p, std::uint32_t t) const {
+    const auto& v = triangles[t];
+    return squared_distance_to_triangle(p, positions[v[0]], positions[v[1]], positions[v[2]]);
+  }
+  Vector3 triangle_normal(std::uint32_t t) const {
+    const auto& v = triangles[t];
+    return normalized(cross(positions[v[1]] - positions[v[0]], positions[v[2]] - positions[v[0]]));
+  }
+};
+
+// A candidate change, described as triangles with their new corner positions, before any commit.
+struct Candidate {
+  std::uint32_t triangle;  // slot id of the triangle after the change
+  std::array<std::uint32_t, 3> vertices;
+  std::array<Vector3, 3> points;
+};
+
+class Simplifier {
+ public:
+  Simplifier(SurfaceMesh& mesh, const SimplifyOptions& options, double epsilon)
+      : mesh_(mesh),
+        epsilon_(epsilon),
+        epsilon_squared_(epsilon * epsilon),
+        cos_normal_(std::cos(options.normal_angle_deg * std::acos(-1.0) / 180.0)),
+        min_quality_(options.min_quality) {
+    build_reference();
+    build_samples();
+  }
+
+  void collapse_pass();
+  void flip_pass();
+  void relocation_pass();
+
+  std::size_t collapses = 0, flips = 0, relocations = 0;
+  std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusals{};
+
+ private:
+  void refuse(SimplifyRefusal reason) { ++refusals[static_cast<std::size_t>(reason)]; }
+  void build_reference();
+  void build_samples();
+
+  // Checks shared by every operation; `removed` triangles are about to disappear, `changed` are
+  // the triangles after the operation, `neighbours` unchanged triangles samples may move to.
+  bool check_shapes(const std::vector<Candidate>& changed, double old_min_quality);
+  bool normal_cone_holds(VertexId v, const Vector3& unit_normal) const;
+  bool check_surface_envelope(const std::vector<Candidate>& changed);
+  bool check_input_envelope(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
+                            const std::vector<std::uint32_t>& neighbours);
+  bool check_self_intersection(const std::vector<Candidate>& changed, VertexId centre);
+  void commit_samples();
+
+  bool within_epsilon_of_reference(const Vector3& p, std::uint32_t& hint) const;
+  Vector3 project_to_reference(const Vector3& p, std::uint32_t& hint) const;
+  Candidate make_candidate(TriangleId t, VertexId moved, const Vector3& moved_to, VertexId replaced = VertexId::invalid()) const;
+  void gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const;
+  bool try_collapse(Corner c);
+  void push_edges_around(VertexId v);
+
+  SurfaceMesh& mesh_;
+  const double epsilon_, epsilon_squared_, cos_normal_, min_quality_;
+  Reference reference_;
+  std::vector<std::uint32_t> vertex_hint_;   // a reference triangle near each current vertex
+  std::vector<Vector3> vertex_normal_;       // reference normal carried by each current vertex
+  // Input samples: position, current triangle, and an intrusive list per current triangle.
+  std::vector<Vector3> sample_position_;
+  std::vector<std::uint32_t> sample_triangle_, sample_next_, triangle_first_sample_;
+  // Workspace, reused so the hot loops do not allocate.
+  std::vector<std::uint32_t> ball_, other_ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
+  std::vector<Candidate> changed_;
+  std::vector<std::uint32_t> vertex_version_;
+  struct QueueEntry {
+    double squared_length;
+    std::uint32_t corner, version_a, version_b;
+    bool operator<(const QueueEntry& other) const { return squared_length > other.squared_length; }
+  };
+  std::priority_queue<QueueEntry> queue_;
+};
+
+void Simplifier::build_reference() {
+  const std::uint32_t vertex_count = mesh_.vertex_slot_count();
+  const std::uint32_t triangle_count = mesh_.triangle_slot_count();
+  reference_.positions.assign(mesh_.positions().begin(), mesh_.positions().end());
+  reference_.triangles.resize(triangle_count);
+  reference_.neighbours.resize(triangle_count);
+  reference_.vertex_normals.assign(vertex_count, Vector3{});
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    reference_.triangles[t] = mesh_.triangle(TriangleId(t));
+    const Vector3 weighted = mesh_.triangle_normal_unnormalized(TriangleId(t));
+    for (int i = 0; i < 3; ++i) {
+      const Corner o = mesh_.opposite(M::corner(TriangleId(t), i));
+      reference_.neighbours[t][i] = o.valid() ? M::triangle_of(o).index() : kNone;
+      reference_.vertex_normals[reference_.triangles[t][i]] += weighted;
+    }
+  }
+  for (auto& n : reference_.vertex_normals) n = normalized(n);
+  reference_.vertex_triangle_start.assign(vertex_count + 1, 0);
+  for (const auto& tri : reference_.triangles) {
+    for (std::uint32_t v : tri) ++reference_.vertex_triangle_start[v + 1];
+  }
+  for (std::uint32_t v = 0; v < vertex_count; ++v) reference_.vertex_triangle_start[v + 1] += reference_.vertex_triangle_start[v];
+  reference_.vertex_triangles.resize(reference_.vertex_triangle_start[vertex_count]);
+  {
+    std::vector<std::uint32_t> fill(reference_.vertex_triangle_start.begin(), reference_.vertex_triangle_start.end() - 1);
+    for (std::uint32_t t = 0; t < triangle_count; ++t) {
+      for (std::uint32_t v : reference_.triangles[t]) reference_.vertex_triangles[fill[v]++] = t;
+    }
+  }
+  vertex_hint_.resize(vertex_count);
+  for (std::uint32_t v = 0; v < vertex_count; ++v) vertex_hint_[v] = M::triangle_of(mesh_.vertex_corner(VertexId(v))).index();
+  vertex_normal_ = reference_.vertex_normals;
+  vertex_version_.assign(vertex_count, 0);
+}
+
+void Simplifier::build_samples() {
+  const std::uint32_t vertex_count = mesh_.vertex_slot_count();
+  const std::uint32_t triangle_count = mesh_.triangle_slot_count();
+  sample_position_.reserve(vertex_count + triangle_count);
+  sample_triangle_.reserve(vertex_count + triangle_count);
+  triangle_first_sample_.assign(triangle_count, kNone);
+  auto attach = [&](const Vector3& p, std::uint32_t t) {
+    const auto s = static_cast<std::uint32_t>(sample_position_.size());
+    sample_position_.push_back(p);
+    sample_triangle_.push_back(t);
+    sample_next_.push_back(triangle_first_sample_[t]);
+    triangle_first_sample_[t] = s;
+  };
+  for (std::uint32_t v = 0; v < vertex_count; ++v) attach(reference_.positions[v], vertex_hint_[v]);
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    const auto& tri = reference_.triangles[t];
+    attach((reference_.positions[tri[0]] + reference_.positions[tri[1]] + reference_.positions[tri[2]]) / 3.0, t);
+  }
+}
+
+bool Simplifier::within_epsilon_of_reference(const Vector3& p, std::uint32_t& hint) const {
+  std::uint32_t t = hint;
+  double d = reference_.squared_distance(p, t);
+  // Greedy descent over the input's adjacency, then one ring further before giving up.
+  for (int step = 0; step < 64 && d > epsilon_squared_; ++step) {
+    std::uint32_t best = t;
+    double best_d = d;
+    for (std::uint32_t u : reference_.neighbours[t]) {
+      if (u == kNone) continue;
+      const double du = reference_.squared_distance(p, u);
+      if (du < best_d) {
+        best_d = du;
+        best = u;
+      }
+    }
+    if (best == t) {
+      for (std::uint32_t u : reference_.neighbours[t]) {
+        if (u == kNone) continue;
+        for (std::uint32_t w : reference_.neighbours[u]) {
+          if (w == kNone) continue;
+          const double dw = reference_.squared_distance(p, w);
+          if (dw < best_d) {
+            best_d = dw;
+            best = w;
+          }
+        }
+      }
+      if (best == t) break;
+    }
+    t = best;
+    d = best_d;
+  }
+  hint = t;
+  return d <= epsilon_squared_;
+}
+
+Vector3 Simplifier::project_to_reference(const Vector3& p, std::uint32_t& hint) const {
+  std::uint32_t t = hint;
+  double d = reference_.squared_distance(p, t);
+  for (int step = 0; step < 64; ++step) {
+    std::uint32_t best = t;
+    for (std::uint32_t u : reference_.neighbours[t]) {
+      if (u == kNone) continue;
+      const double du = reference_.squared_distance(p, u);
+      if (du < d) {
+        d = du;
+        best = u;
+      }
+    }
+    if (best == t) break;
+    t = best;
+  }
+  hint = t;
+  // Closest point on triangle t: p moved along the triangle normal when it projects inside,
+  // else the nearest point of an edge (recovered by bisection-free search over the edges).
+  const auto& v = reference_.triangles[t];
+  const Vector3 &a = reference_.positions[v[0]], &b = reference_.positions[v[1]], &c = reference_.positions[v[2]];
+  const Vector3 n = reference_.triangle_normal(t);
+  const Vector3 in_plane = p - dot(p - a, n) * n;
+  if (squared_distance_to_triangle(in_plane, a, b, c) < 1e-24) return in_plane;
+  Vector3 best_point = a;
+  double best = squared_norm(p - a);
+  for (auto [s, e] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+    const Vector3 d_edge = e - s;
+    const double length = squared_norm(d_edge);
+    const double u = length > 0.0 ? std::clamp(dot(p - s, d_edge) / length, 0.0, 1.0) : 0.0;
+    const Vector3 q = s + u * d_edge;
+    if (squared_norm(p - q) < best) {
+      best = squared_norm(p - q);
+      best_point = q;
+    }
+  }
+  return best_point;
+}
+
+void Simplifier::gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const {
+  triangles.clear();
+  mesh_.for_each_corner_around(v, [&](Corner c) { triangles.push_back(M::triangle_of(c).index()); });
+}
+
+// Triangle t after `moved` goes to `moved_to` (and, for a collapse, `replaced` becomes `moved`).
+Candidate Simplifier::make_candidate(TriangleId t, VertexId moved, const Vector3& moved_to, VertexId replaced) const {
+  Candidate candidate;
+  candidate.triangle = t.index();
+  const auto vertices = mesh_.triangle(t);
+  for (int i = 0; i < 3; ++i) {
+    VertexId v(vertices[i]);
+    if (replaced.valid() && v == replaced) v = moved;
+    candidate.vertices[i] = v.index();
+    candidate.points[i] = v == moved ? moved_to : mesh_.position(v);
+  }
+  return candidate;
+}
+
+bool Simplifier::check_shapes(const std::vector<Candidate>& changed, double old_min_quality) {
+  const double floor = std::min(min_quality_, old_min_quality);
+  for (const Candidate& k : changed) {
+    const Vector3 normal = cross(k.points[1] - k.points[0], k.points[2] - k.points[0]);
+    const double length = norm(normal);
+    if (!(length > 0.0)) {
+      refuse(SimplifyRefusal::kNormalCone);
+      return false;
+    }
+    const Vector3 unit = normal / length;
+    for (int i = 0; i < 3; ++i) {
+      if (!normal_cone_holds(VertexId(k.vertices[i]), unit)) {
+        refuse(SimplifyRefusal::kNormalCone);
+        return false;
+      }
+    }
+    if (triangle_quality(k.points[0], k.points[1], k.points[2]) < floor) {
+      refuse(SimplifyRefusal::kQuality);
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Simplifier::normal_cone_holds(VertexId v, const Vector3& unit_normal) const {
+  // A vertex on a ridge has a normal per side (MMG keeps two): P1 holds when the triangle is
+  // within θ of one of the input triangles at that vertex. Feature vertices never move, so they
+  // are still input vertices.
+  if (mesh_.vertex_tags(v) & (kVertexRidge | kVertexCorner)) {
+    for (std::uint32_t i = reference_.vertex_triangle_start[v.index()]; i < reference_.vertex_triangle_start[v.index() + 1]; ++i) {
+      if (dot(unit_normal, reference_.triangle_normal(reference_.vertex_triangles[i])) >= cos_normal_) return true;
+    }
+    return false;
+  }
+  return dot(unit_normal, vertex_normal_[v.index()]) >= cos_normal_;
+}
+
+bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed) {
+  for (const Candidate& k : changed) {
+    const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
+                                               squared_norm(k.points[0] - k.points[2])}));
+    // Grid step about ε/2 along the longest edge, between 2 and 8 divisions.
+    const int n = std::clamp(static_cast<int>(std::ceil(2.0 * longest / epsilon_)), 2, 8);
+    std::uint32_t hint = vertex_hint_[k.vertices[0]];
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        const int l = n - i - j;
+        if (i == n || j == n || l == n) continue;  // the corners are vertices, checked when placed
+        const Vector3 p = (static_cast<double>(i) * k.points[0] + static_cast<double>(j) * k.points[1] +
+                           static_cast<double>(l) * k.points[2]) / static_cast<double>(n);
+        if (!within_epsilon_of_reference(p, hint)) {
+          // A second start from another corner, before concluding.
+          std::uint32_t other = vertex_hint_[k.vertices[j > i ? 1 : 2]];
+          if (!within_epsilon_of_reference(p, other)) {
+            refuse(SimplifyRefusal::kSurfaceEnvelope);
+            return false;
+          }
+          hint = other;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
+                                      const std::vector<std::uint32_t>& neighbours) {
+  pending_samples_.clear();
+  pending_targets_.clear();
+  for (std::uint32_t t : old_triangles) {
+    for (std::uint32_t s = triangle_first_sample_[t]; s != kNone; s = sample_next_[s]) {
+      const Vector3& p = sample_position_[s];
+      double best = std::numeric_limits<double>::infinity();
+      std::uint32_t target = kNone;
+      for (const Candidate& k : changed) {
+        const double d = squared_distance_to_triangle(p, k.points[0], k.points[1], k.points[2]);
+        if (d < best) {
+          best = d;
+          target = k.triangle;
+        }
+      }
+      for (std::uint32_t u : neighbours) {
+        const auto v = mesh_.triangle(TriangleId(u));
+        const double d = squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                                      mesh_.position(VertexId(v[2])));
+        if (d < best) {
+          best = d;
+          target = u;
+        }
+      }
+      if (!(best <= epsilon_squared_)) {
+        refuse(SimplifyRefusal::kInputEnvelope);
+        return false;
+      }
+      pending_samples_.push_back(s);
+      pending_targets_.push_back(target);
+    }
+  }
+  return true;
+}
+
+void Simplifier::commit_samples() {
+  // Unlink from the old lists, then push onto the new ones.
+  for (std::uint32_t s : pending_samples_) triangle_first_sample_[sample_triangle_[s]] = kNone;
+  for (std::size_t i = 0; i < pending_samples_.size(); ++i) {
+    const std::uint32_t s = pending_samples_[i], t = pending_targets_[i];
+    sample_triangle_[s] = t;
+  }
+  // Samples not pending keep their lists; rebuild the lists of the pending targets by prepending.
+  for (std::size_t i = 0; i < pending_samples_.size(); ++i) {
+    const std::uint32_t s = pending_samples_[i], t = pending_targets_[i];
+    sample_next_[s] = triangle_first_sample_[t];
+    triangle_first_sample_[t] = s;
+  }
+}
+
+bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, VertexId centre) {
+  // The triangles within two rings of the centre that are not changed themselves.
+  other_ball_.clear();
+  mesh_.for_each_corner_around(centre, [&](Corner c) {
+    mesh_.for_each_corner_around(mesh_.vertex(M::next(c)), [&](Corner d) { other_ball_.push_back(M::triangle_of(d).index()); });
+  });
+  std::sort(other_ball_.begin(), other_ball_.end());
+  other_ball_.erase(std::unique(other_ball_.begin(), other_ball_.end()), other_ball_.end());
+  for (const Candidate& k : changed) {
+    for (std::uint32_t u : other_ball_) {
+      bool skip = false;
+      for (const Candidate& other : changed) skip |= other.triangle == u;
+      const auto v = mesh_.triangle(TriangleId(u));
+      for (int i = 0; i < 3 && !skip; ++i) {
+        for (int j = 0; j < 3; ++j) skip |= v[i] == k.vertices[j];
+      }
+      if (skip) continue;
+      const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
+      if (triangles_overlap(k.points.data(), points)) {
+        refuse(SimplifyRefusal::kSelfIntersection);
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool Simplifier::try_collapse(Corner c) {
+  const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+  const std::uint8_t a_tags = mesh_.vertex_tags(a);
+  const std::uint8_t edge = mesh_.edge_tags(c);
+  if (a_tags & (kVertexCorner | kVertexRequired | kVertexNonManifold) || (edge & kEdgeRequired)) {
+    refuse(SimplifyRefusal::kFeature);
+    return false;
+  }
+  // A vertex on a feature line may only slide along that line onto a vertex of the same line.
+  if (a_tags & kVertexRidge) {
+    if (!(edge & kFeatureEdgeTags) || !(mesh_.vertex_tags(b) & (kVertexRidge | kVertexCorner))) {
+      refuse(SimplifyRefusal::kFeature);
+      return false;
+    }
+  } else if (edge & kFeatureEdgeTags) {
+    refuse(SimplifyRefusal::kFeature);
+    return false;
+  }
+  if (check_collapse(mesh_, c) != TopologyRefusal::kNone) {
+    refuse(SimplifyRefusal::kTopology);
+    return false;
+  }
+  const TriangleId t0 = M::triangle_of(c);
+  const Corner o = mesh_.opposite(c);
+  const TriangleId t1 = o.valid() ? M::triangle_of(o) : TriangleId::invalid();
+  gather_ball(a, ball_);
+  changed_.clear();
+  double old_min_quality = 1.0;
+  for (std::uint32_t t : ball_) {
+    const auto v = mesh_.triangle(TriangleId(t));
+    old_min_quality = std::min(old_min_quality, triangle_quality(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                                                 mesh_.position(VertexId(v[2]))));
+    if (TriangleId(t) == t0 || TriangleId(t) == t1) continue;
+    changed_.push_back(make_candidate(TriangleId(t), b, mesh_.position(b), a));
+  }
+  if (!check_shapes(changed_, old_min_quality)) return false;
+  if (!check_surface_envelope(changed_)) return false;
+  // Samples of a's ball may also go to b's other triangles.
+  gather_ball(b, neighbour_triangles_);
+  std::erase_if(neighbour_triangles_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
+  if (!check_input_envelope(ball_, changed_, neighbour_triangles_)) return false;
+  if (!check_self_intersection(changed_, b)) return false;
+  commit_samples();
+  collapse_edge(mesh_, c);
+  ++collapses;
+  ++vertex_version_[b.index()];
+  return true;
+}
+
+void Simplifier::push_edges_around(VertexId v) {
+  mesh_.for_each_corner_around(v, [&](Corner c) {
+    // Both edges of this triangle at v, each in the direction that removes the other end.
+    for (Corner edge : {M::prev(c), M::next(c)}) {
+      const VertexId a = mesh_.vertex(M::next(edge)), b = mesh_.vertex(M::prev(edge));
+      queue_.push({squared_norm(mesh_.position(a) - mesh_.position(b)), edge.index(), vertex_version_[a.index()],
+                   vertex_version_[b.index()]});
+    }
+  });
+}
+
+void Simplifier::collapse_pass() {
+  queue_ = {};
+  for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
+    const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
+    queue_.push({squared_norm(mesh_.position(a) - mesh_.position(b)), c, vertex_version_[a.index()], vertex_version_[b.index()]});
+  }
+  while (!queue_.empty()) {
+    const QueueEntry entry = queue_.top();
+    queue_.pop();
+    const Corner c(entry.corner);
+    if (!mesh_.is_triangle_alive(M::triangle_of(c))) continue;
+    const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+    if (vertex_version_[a.index()] != entry.version_a || vertex_version_[b.index()] != entry.version_b) continue;
+    if (squared_norm(mesh_.position(a) - mesh_.position(b)) != entry.squared_length) continue;
+    if (try_collapse(c)) push_edges_around(b);
+  }
+}
+
+void Simplifier::flip_pass() {
+  for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
+    const Corner o = mesh_.opposite(corner);
+    if (!o.valid() || o.index() < c || (mesh_.edge_tags(corner) & kFeatureEdgeTags)) continue;
+    if (check_flip(mesh_, corner) != TopologyRefusal::kNone) continue;
+    const VertexId x0 = mesh_.vertex(corner), x1 = mesh_.vertex(o);
+    const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
+    const Vector3 &p0 = mesh_.position(x0), &p1 = mesh_.position(x1), &pa = mesh_.position(a), &pb = mesh_.position(b);
+    const double before = std::min(triangle_quality(p0, pa, pb), triangle_quality(p1, pb, pa));
+    const double after = std::min(triangle_quality(p0, pa, p1), triangle_quality(p1, pb, p0));
+    // Flip only for a clear gain, so flips cannot cycle.
+    if (!(after > 1.05 * before)) continue;
+    changed_.clear();
+    const TriangleId t0 = M::triangle_of(corner), t1 = M::triangle_of(o);
+    changed_.push_back({t0.index(), {x0.index(), a.index(), x1.index()}, {p0, pa, p1}});
+    changed_.push_back({t1.index(), {x1.index(), b.index(), x0.index()}, {p1, pb, p0}});
+    if (!check_shapes(changed_, before) || !check_surface_envelope(changed_)) continue;
+    old_triangles_ = {t0.index(), t1.index()};
+    neighbour_triangles_.clear();
+    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_)) continue;
+    if (!check_self_intersection(changed_, x0)) continue;
+    commit_samples();
+    flip_edge(mesh_, corner);
+    ++flips;
+    for (VertexId v : {x0, x1, a, b}) ++vertex_version_[v.index()];
+  }
+}
+
+void Simplifier::relocation_pass() {
+  for (std::uint32_t vi = 0; vi < mesh_.vertex_slot_count(); ++vi) {
+    const VertexId v(vi);
+    if (!mesh_.is_vertex_alive(v) || (mesh_.vertex_tags(v) & (kVertexRidge | kVertexCorner | kVertexRequired | kVertexBoundary | kVertexNonManifold))) continue;
+    gather_ball(v, ball_);
+    Vector3 centroid;
+    double old_min_quality = 1.0;
+    for (std::uint32_t t : ball_) {
+      const auto tri = mesh_.triangle(TriangleId(t));
+      for (int i = 0; i < 3; ++i) {
+        if (tri[i] != vi) centroid += mesh_.position(VertexId(tri[i]));
+      }
+      old_min_quality = std::min(old_min_quality, triangle_quality(mesh_.position(VertexId(tri[0])), mesh_.position(VertexId(tri[1])),
+                                                                   mesh_.position(VertexId(tri[2]))));
+    }
+    centroid = centroid / (2.0 * static_cast<double>(ball_.size()));
+    // Move in the tangent plane toward the centroid of the ring, then back onto the input.
+    const Vector3 p = mesh_.position(v);
+    const Vector3 n = vertex_normal_[vi];
+    Vector3 target = centroid - dot(centroid - p, n) * n;
+    std::uint32_t hint = vertex_hint_[vi];
+    target = project_to_reference(target, hint);
+    if (squared_norm(target - p) < 1e-6 * epsilon_squared_) continue;
+    changed_.clear();
+    double new_min_quality = 1.0;
+    for (std::uint32_t t : ball_) {
+      changed_.push_back(make_candidate(TriangleId(t), v, target));
+      const Candidate& k = changed_.back();
+      new_min_quality = std::min(new_min_quality, triangle_quality(k.points[0], k.points[1], k.points[2]));
+    }
+    if (!(new_min_quality > old_min_quality)) continue;
+    const Vector3 saved_normal = vertex_normal_[vi];
+    const std::uint32_t saved_hint = vertex_hint_[vi];
+    vertex_normal_[vi] = reference_.triangle_normal(hint);
+    vertex_hint_[vi] = hint;
+    neighbour_triangles_.clear();
+    if (!check_shapes(changed_, old_min_quality) || !check_surface_envelope(changed_) ||
+        !check_input_envelope(ball_, changed_, neighbour_triangles_) || !check_self_intersection(changed_, v)) {
+      vertex_normal_[vi] = saved_normal;
+      vertex_hint_[vi] = saved_hint;
+      continue;
+    }
+    commit_samples();
+    mesh_.set_position(v, target);
+    ++relocations;
+    ++vertex_version_[vi];
+  }
+}
+
+}  // namespace
+
+std::string_view simplify_refusal_name(SimplifyRefusal refusal) {
+  switch (refusal) {
+    case SimplifyRefusal::kTopology: return "topology";
+    case SimplifyRefusal::kFeature: return "feature";
+    case SimplifyRefusal::kNormalCone: return "normal_cone";
+    case SimplifyRefusal::kQuality: return "quality";
+    case SimplifyRefusal::kSurfaceEnvelope: return "surface_envelope";
+    case SimplifyRefusal::kInputEnvelope: return "input_envelope";
+    case SimplifyRefusal::kSelfIntersection: return "self_intersection";
+    case SimplifyRefusal::kCount: break;
+  }
+  return "unknown";
+}
+
+double resolve_hausdorff(const SurfaceMesh& mesh, const SimplifyOptions& options) {
+  if (options.hausdorff.has_value() == options.hausdorff_relative.has_value()) {
+    throw Error("simplify: give exactly one of hausdorff (mm) and hausdorff_relative (fraction of the bounding-box diagonal)");
+  }
+  if (options.hausdorff) {
+    if (!(*options.hausdorff > 0.0)) throw Error("simplify: hausdorff must be positive, got " + std::to_string(*options.hausdorff));
+    return *options.hausdorff;
+  }
+  if (!(*options.hausdorff_relative > 0.0 && *options.hausdorff_relative < 1.0)) {
+    throw Error("simplify: hausdorff_relative must be in (0, 1), got " + std::to_string(*options.hausdorff_relative));
+  }
+  return *options.hausdorff_relative * mesh.bounding_box_diagonal();
+}
+
+SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const Logger& logger) {
+  const Stopwatch stopwatch;
+  const double epsilon = resolve_hausdorff(mesh, options);
+  if (!(options.normal_angle_deg > 0.0 && options.normal_angle_deg <= 90.0)) {
+    throw Error("simplify: normal_angle_deg must be in (0, 90], got " + std::to_string(options.normal_angle_deg));
+  }
+  if (!(options.min_quality > 0.0 && options.min_quality < 1.0)) {
+    throw Error("simplify: min_quality must be in (0, 1), got " + std::to_string(options.min_quality));
+  }
+  if (options.passes < 1 || options.passes > 100) throw Error("simplify: passes must be in [1, 100]");
+  mesh.compact();
+  SimplifyReport report;
+  report.input_vertex_count = mesh.vertex_count();
+  report.input_triangle_count = mesh.triangle_count();
+  report.hausdorff_mm = epsilon;
+  report.features = detect_features(mesh, {.ridge_angle_deg = options.ridge_angle_deg});
+  Simplifier simplifier(mesh, options, epsilon);
+  for (int pass = 0; pass < options.passes; ++pass) {
+    const std::size_t before = simplifier.collapses + simplifier.flips + simplifier.relocations;
+    simplifier.collapse_pass();
+    simplifier.flip_pass();
+    simplifier.relocation_pass();
+    logger.debug("simplify: pass " + std::to_string(pass + 1) + ", " + std::to_string(mesh.triangle_count()) + " triangles");
+    if (simplifier.collapses + simplifier.flips + simplifier.relocations == before) break;
+  }
+  mesh.compact();
+  report.output_vertex_count = mesh.vertex_count();
+  report.output_triangle_count = mesh.triangle_count();
+  report.collapse_count = simplifier.collapses;
+  report.flip_count = simplifier.flips;
+  report.relocation_count = simplifier.relocations;
+  report.refusal_counts = simplifier.refusals;
+  report.seconds = stopwatch.seconds();
+  logger.info("simplify: " + std::to_string(report.input_triangle_count) + " -> " + std::to_string(report.output_triangle_count) +
+              " triangles at hausdorff " + std::to_string(epsilon) + " mm");
+  return report;
+}
+
+}  // namespace anatomesh

@@ -1,0 +1,1 @@
+anatomesh_add_test(simplification_tests SOURCES simplify_test.cpp LIBRARIES anatomesh_simplification)
