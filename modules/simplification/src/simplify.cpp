@@ -311,8 +311,10 @@ bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed) {
   for (const Candidate& k : changed) {
     const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
                                                squared_norm(k.points[0] - k.points[2])}));
-    // Grid step about ε/2 along the longest edge, between 2 and 8 divisions.
-    const int n = std::clamp(static_cast<int>(std::ceil(2.0 * longest / epsilon_)), 2, 8);
+    // Grid step about ε along the longest edge, between 2 and 5 divisions: the deviation of a
+    // flat triangle from a smooth surface varies slowly across it, and the verification's much
+    // denser sampling of the result measures what this grid misses.
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 5);
     std::uint32_t hint = vertex_hint_[k.vertices[0]];
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; i + j <= n; ++j) {
@@ -448,12 +450,13 @@ bool Simplifier::try_collapse(Corner c) {
     if (TriangleId(t) == t0 || TriangleId(t) == t1) continue;
     changed_.push_back(make_candidate(TriangleId(t), b, mesh_.position(b), a));
   }
+  // Cheapest checks first: shapes, then the input samples, then the sampled new triangles.
   if (!check_shapes(changed_, old_min_quality)) return false;
-  if (!check_surface_envelope(changed_)) return false;
   // Samples of a's ball may also go to b's other triangles.
   gather_ball(b, neighbour_triangles_);
   std::erase_if(neighbour_triangles_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
   if (!check_input_envelope(ball_, changed_, neighbour_triangles_)) return false;
+  if (!check_surface_envelope(changed_)) return false;
   if (!check_self_intersection(changed_, b)) return false;
   commit_samples();
   collapse_edge(mesh_, c);
@@ -511,10 +514,10 @@ void Simplifier::flip_pass() {
     const TriangleId t0 = M::triangle_of(corner), t1 = M::triangle_of(o);
     changed_.push_back({t0.index(), {x0.index(), a.index(), x1.index()}, {p0, pa, p1}});
     changed_.push_back({t1.index(), {x1.index(), b.index(), x0.index()}, {p1, pb, p0}});
-    if (!check_shapes(changed_, before) || !check_surface_envelope(changed_)) continue;
+    if (!check_shapes(changed_, before)) continue;
     old_triangles_ = {t0.index(), t1.index()};
     neighbour_triangles_.clear();
-    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_)) continue;
+    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_) || !check_surface_envelope(changed_)) continue;
     if (!check_self_intersection(changed_, x0)) continue;
     commit_samples();
     flip_edge(mesh_, corner);
@@ -559,8 +562,8 @@ void Simplifier::relocation_pass() {
     vertex_normal_[vi] = reference_.triangle_normal(hint);
     vertex_hint_[vi] = hint;
     neighbour_triangles_.clear();
-    if (!check_shapes(changed_, old_min_quality) || !check_surface_envelope(changed_) ||
-        !check_input_envelope(ball_, changed_, neighbour_triangles_) || !check_self_intersection(changed_, v)) {
+    if (!check_shapes(changed_, old_min_quality) || !check_input_envelope(ball_, changed_, neighbour_triangles_) ||
+        !check_surface_envelope(changed_) || !check_self_intersection(changed_, v)) {
       vertex_normal_[vi] = saved_normal;
       vertex_hint_[vi] = saved_hint;
       continue;

@@ -1,0 +1,246 @@
+// Volume formats: round trips of a two-region tetrahedral mesh with labelled boundary faces
+// through .vtu, .mesh and .msh, the MSH 4.1 layout, reading foreign MSH files, and errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/mesh_io/volume_io.h"
+#include "test_support.h"
+
+namespace anatomesh {
+namespace {
+
+using testing::TemporaryDirectory;
+using testing::write_text_file;
+
+template <class Function>
+std::string error_message(Function&& f) {
+  try {
+    f();
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// Two unit cubes side by side along x, each cut into the 6 Kuhn tetrahedra around its main
+// diagonal (conforming across the shared face); region 1 on the left, region 2 on the right.
+// Boundary triangles are the tet faces used once, oriented outward, labelled by the side they
+// lie on: 11 (x = 0), 12 (x = 2), 13 (y = 0), 14 (y = 1), 15 (z = 0), 16 (z = 1).
+TetMesh make_two_region_bar() {
+  TetMesh mesh;
+  const auto point_index = [](int i, int j, int k) { return static_cast<std::uint32_t>(i + 3 * (j + 2 * k)); };
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 3; ++i) mesh.points.push_back({double(i), double(j), double(k)});
+  const int permutations[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int cube = 0; cube < 2; ++cube) {
+    for (const auto& order : permutations) {
+      int corner[3] = {cube, 0, 0};
+      std::array<std::uint32_t, 4> tet{};
+      tet[0] = point_index(corner[0], corner[1], corner[2]);
+      for (int step = 0; step < 3; ++step) {
+        ++corner[order[step]];
+        tet[step + 1] = point_index(corner[0], corner[1], corner[2]);
+      }
+      const auto& p = mesh.points;
+      if (tetrahedron_signed_volume(p[tet[0]], p[tet[1]], p[tet[2]], p[tet[3]]) < 0) std::swap(tet[2], tet[3]);
+      mesh.tetrahedra.push_back(tet);
+      mesh.region_labels.push_back(cube + 1);
+    }
+  }
+  // Faces of tet with vertices (a b c d) opposite each vertex, oriented outward.
+  std::map<std::array<std::uint32_t, 3>, std::pair<std::array<std::uint32_t, 3>, int>> faces;
+  for (const auto& tet : mesh.tetrahedra) {
+    const std::array<std::array<std::uint32_t, 3>, 4> oriented{{{tet[1], tet[2], tet[3]}, {tet[0], tet[3], tet[2]},
+                                                                {tet[0], tet[1], tet[3]}, {tet[0], tet[2], tet[1]}}};
+    for (const auto& face : oriented) {
+      auto key = face;
+      std::sort(key.begin(), key.end());
+      auto [it, inserted] = faces.try_emplace(key, face, 0);
+      ++it->second.second;
+    }
+  }
+  for (const auto& [key, value] : faces) {
+    if (value.second != 1) continue;
+    const auto& face = value.first;
+    const Vector3 centre = (mesh.points[face[0]] + mesh.points[face[1]] + mesh.points[face[2]]) / 3.0;
+    int label = 0;
+    if (centre.x == 0) label = 11;
+    else if (centre.x == 2) label = 12;
+    else if (centre.y == 0) label = 13;
+    else if (centre.y == 1) label = 14;
+    else if (centre.z == 0) label = 15;
+    else label = 16;
+    mesh.boundary_triangles.push_back(face);
+    mesh.boundary_labels.push_back(label);
+  }
+  return mesh;
+}
+
+// Elements as sorted (vertices, label) lists: formats may regroup elements by label.
+template <std::size_t N>
+std::vector<std::pair<std::array<std::uint32_t, N>, std::int32_t>> labelled(
+    const std::vector<std::array<std::uint32_t, N>>& elements, const std::vector<std::int32_t>& labels) {
+  std::vector<std::pair<std::array<std::uint32_t, N>, std::int32_t>> result;
+  for (std::size_t e = 0; e < elements.size(); ++e) result.emplace_back(elements[e], labels[e]);
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+TEST(VolumeFixture, TwoRegionBarIsValid) {
+  const TetMesh mesh = make_two_region_bar();
+  EXPECT_EQ(mesh.validate(), "");
+  EXPECT_EQ(mesh.tetrahedra.size(), 12u);
+  EXPECT_EQ(mesh.boundary_triangles.size(), 2u * 2 + 4u * 4);  // 2 end squares + 4 long sides of 2 squares
+}
+
+class VolumeRoundTrip : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VolumeRoundTrip, KeepsPointsElementsAndLabels) {
+  TetMesh original = make_two_region_bar();
+  // Non-round coordinates check that positions survive text formats exactly.
+  for (Vector3& p : original.points) p = p * 1.1 + Vector3{0.1, 1.0 / 3.0, -7e-5};
+  TemporaryDirectory folder;
+  const auto path = folder / ("bar" + GetParam());
+  write_volume(original, path);
+  const TetMesh read = read_volume(path);
+  ASSERT_EQ(read.points.size(), original.points.size());
+  for (std::size_t v = 0; v < original.points.size(); ++v) EXPECT_EQ(read.points[v], original.points[v]) << v;
+  EXPECT_EQ(labelled(read.tetrahedra, read.region_labels), labelled(original.tetrahedra, original.region_labels));
+  EXPECT_EQ(labelled(read.boundary_triangles, read.boundary_labels),
+            labelled(original.boundary_triangles, original.boundary_labels));
+  EXPECT_EQ(read.validate(), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormats, VolumeRoundTrip, ::testing::Values(".vtu", ".mesh", ".msh"),
+                         [](const auto& info) { return info.param.substr(1); });
+
+TEST(GmshIo, WritesMsh41WithNamedPhysicalGroups) {
+  TemporaryDirectory folder;
+  const auto path = folder / "bar.msh";
+  write_volume(make_two_region_bar(), path, {.region_names = {{1, "blood"}}, .face_names = {{11, "inlet"}}});
+  const std::string text = testing::read_text_file(path);
+  EXPECT_EQ(text.rfind("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n", 0), 0u);
+  EXPECT_NE(text.find("$PhysicalNames\n8\n"), std::string::npos);  // 6 faces + 2 regions
+  EXPECT_NE(text.find("3 1 \"blood\"\n"), std::string::npos);
+  EXPECT_NE(text.find("3 2 \"region_2\"\n"), std::string::npos);
+  EXPECT_NE(text.find("2 11 \"inlet\"\n"), std::string::npos);
+  EXPECT_NE(text.find("2 16 \"face_16\"\n"), std::string::npos);
+  EXPECT_NE(text.find("$Entities\n0 0 6 2\n"), std::string::npos);
+  EXPECT_NE(text.find("$Nodes\n1 12 1 12\n3 1 0 12\n"), std::string::npos);
+  EXPECT_NE(text.find("$Elements\n8 32 1 32\n"), std::string::npos);
+  // The first surface entity (face id 11, x = 0) spans its bounding box and names its group.
+  EXPECT_NE(text.find("\n1 0 0 0 0 1 1 1 11 0\n"), std::string::npos);
+}
+
+TEST(GmshIo, NonPositiveLabelsGetFreshPhysicalTags) {
+  TetMesh mesh = make_two_region_bar();
+  for (std::int32_t& label : mesh.region_labels) label -= 1;  // regions 0 and 1
+  TemporaryDirectory folder;
+  write_volume(mesh, folder / "zero.msh");
+  const std::string text = testing::read_text_file(folder / "zero.msh");
+  EXPECT_NE(text.find("3 2 \"region_0\"\n"), std::string::npos) << text.substr(0, 400);
+  const TetMesh read = read_volume(folder / "zero.msh");
+  std::set<std::int32_t> regions(read.region_labels.begin(), read.region_labels.end());
+  EXPECT_EQ(regions, (std::set<std::int32_t>{1, 2}));
+}
+
+TEST(GmshIo, ReadsForeignFileWithSparseTagsOtherElementsAndEntityFallback) {
+  TemporaryDirectory folder;
+  const auto path = folder / "foreign.msh";
+  // One tetrahedron in volume entity 7 (physical 42) and one triangle on surface entity 3 (no
+  // physical group: the label falls back to the entity tag), plus lines, points and a node
+  // block with parametric coordinates, none of which the reader needs.
+  write_text_file(path,
+                  "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                  "$PhysicalNames\n1\n3 42 \"tissue\"\n$EndPhysicalNames\n"
+                  "$Entities\n1 1 1 1\n1 0 0 0 0\n2 0 0 0 1 0 0 0 2 1 -1\n3 0 0 0 1 1 0 0 1 2\n"
+                  "7 0 0 0 1 1 1 1 42 1 3\n$EndEntities\n"
+                  "$Nodes\n2 4 10 40\n2 3 1 3\n10\n20\n30\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n"
+                  "3 7 0 1\n40\n0 0 1\n$EndNodes\n"
+                  "$Elements\n4 4 1 4\n0 1 15 1\n1 10\n1 2 1 1\n2 10 20\n2 3 2 1\n3 10 30 20\n"
+                  "3 7 4 1\n4 10 20 30 40\n$EndElements\n"
+                  "$NodeData\n1\n\"pressure\"\n$EndNodeData\n");
+  const TetMesh mesh = read_volume(path);
+  ASSERT_EQ(mesh.points.size(), 4u);
+  ASSERT_EQ(mesh.tetrahedra.size(), 1u);
+  EXPECT_EQ(mesh.tetrahedra[0], (std::array<std::uint32_t, 4>{0, 1, 2, 3}));
+  EXPECT_EQ(mesh.region_labels[0], 42);
+  ASSERT_EQ(mesh.boundary_triangles.size(), 1u);
+  EXPECT_EQ(mesh.boundary_triangles[0], (std::array<std::uint32_t, 3>{0, 2, 1}));
+  EXPECT_EQ(mesh.boundary_labels[0], 3);
+  EXPECT_EQ(mesh.points[3], (Vector3{0, 0, 1}));
+}
+
+TEST(GmshIo, RejectsOtherVersionsAndUnknownNodes) {
+  TemporaryDirectory folder;
+  write_text_file(folder / "old.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
+  std::string message = error_message([&] { read_volume(folder / "old.msh"); });
+  EXPECT_NE(message.find("old.msh"), std::string::npos) << message;
+  EXPECT_NE(message.find("2.2"), std::string::npos) << message;
+
+  write_text_file(folder / "dangling.msh",
+                  "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 0 0\n$EndNodes\n"
+                  "$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 4\n$EndElements\n");
+  message = error_message([&] { read_volume(folder / "dangling.msh"); });
+  EXPECT_NE(message.find("line 13"), std::string::npos) << message;
+  EXPECT_NE(message.find("node 2"), std::string::npos) << message;
+}
+
+TEST(VtuIo, WritesCellKindAndReadsLabels) {
+  TemporaryDirectory folder;
+  const auto path = folder / "bar.vtu";
+  write_volume(make_two_region_bar(), path);
+  const std::string text = testing::read_text_file(path);
+  for (const char* name : {"Name=\"region\"", "Name=\"face_id\"", "Name=\"cell_kind\""}) {
+    EXPECT_NE(text.find(name), std::string::npos) << name;
+  }
+}
+
+TEST(MeditVolumeIo, WritesTetrahedraWithRegionRefs) {
+  TemporaryDirectory folder;
+  const auto path = folder / "bar.mesh";
+  write_volume(make_two_region_bar(), path);
+  const std::string text = testing::read_text_file(path);
+  EXPECT_NE(text.find("Tetrahedra\n12\n"), std::string::npos);
+  EXPECT_NE(text.find("Triangles\n20\n"), std::string::npos);
+  EXPECT_NE(text.find(" 2\n\nEnd"), std::string::npos) << "last tetrahedron has region 2";
+}
+
+TEST(VolumeIo, ErrorsNameTheFile) {
+  TemporaryDirectory folder;
+  std::string message = error_message([&] { read_volume(folder / "absent.vtu"); });
+  EXPECT_NE(message.find("absent.vtu"), std::string::npos) << message;
+  EXPECT_NE(message.find("not found"), std::string::npos) << message;
+
+  message = error_message([&] { write_volume(make_two_region_bar(), folder / "bar.stl"); });
+  EXPECT_NE(message.find(".msh"), std::string::npos) << message;
+
+  TetMesh broken = make_two_region_bar();
+  broken.region_labels.pop_back();
+  message = error_message([&] { write_volume(broken, folder / "broken.msh"); });
+  EXPECT_NE(message.find("broken.msh"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(folder / "broken.msh"));
+
+  broken = make_two_region_bar();
+  broken.tetrahedra[3][2] = 99;
+  message = error_message([&] { write_volume(broken, folder / "broken.vtu"); });
+  EXPECT_NE(message.find("tetrahedron 3"), std::string::npos) << message;
+
+  message = error_message([&] { write_volume(TetMesh{}, folder / "empty.mesh"); });
+  EXPECT_NE(message.find("no tetrahedra"), std::string::npos) << message;
+
+  write_text_file(folder / "surface_only.mesh",
+                  "MeshVersionFormatted 2\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 0 0\n0 1 0 0\nTriangles\n1\n1 2 3 1\nEnd\n");
+  message = error_message([&] { read_volume(folder / "surface_only.mesh"); });
+  EXPECT_NE(message.find("surface_only.mesh"), std::string::npos) << message;
+  EXPECT_NE(message.find("no tetrahedra"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace anatomesh
