@@ -1,0 +1,1 @@
+anatomesh_add_test(extraction_tests SOURCES extract_surface_test.cpp LIBRARIES anatomesh_extraction anatomesh_phantoms anatomesh_image_io)

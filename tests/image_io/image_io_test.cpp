@@ -1,0 +1,407 @@
+// Tests of read_image / write_image / write_dicom_series: real volumes, geometry round trips, and clean failures.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/image_io/image_io.h"
+#include "test_support.h"
+
+namespace anatomesh {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::shared_data;
+using testing::TemporaryDirectory;
+using testing::write_text_file;
+
+// Runs f, expects an Error whose message contains every one of `parts`.
+template <class Function>
+void expect_error(Function&& f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no Error thrown";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    for (const std::string& part : parts) {
+      EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' lacks '" << part << "'";
+    }
+  }
+}
+
+void expect_near(const Vector3& a, const Vector3& b, double tolerance) {
+  EXPECT_NEAR(a.x, b.x, tolerance);
+  EXPECT_NEAR(a.y, b.y, tolerance);
+  EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+Vector3 index_of(std::size_t i, std::size_t j, std::size_t k) {
+  return {static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)};
+}
+
+// Rotation about z by 30 degrees times a flip of the k axis: non-identity, det = -1.
+std::array<double, 9> rotated_flipped_direction() {
+  const double c = std::cos(std::numbers::pi / 6.0);
+  const double s = std::sin(std::numbers::pi / 6.0);
+  return {c, -s, 0.0,  //
+          s, c, 0.0,   //
+          0.0, 0.0, -1.0};
+}
+
+// A small anisotropic test volume; values are integers 0..49 (fit every pixel type) unless
+// `fractional`, and differ from voxel to voxel so a permuted axis would show.
+Image make_test_image(const std::array<double, 9>& direction, bool fractional = false) {
+  Image image;
+  image.size = {7, 6, 5};
+  // Values exactly representable in float: NIfTI stores origin and affine as 32-bit floats.
+  image.spacing = {0.5, 0.75, 1.25};
+  image.origin = {12.5, -7.25, 3.0};
+  image.direction = direction;
+  image.values.resize(image.voxel_count());
+  for (std::size_t k = 0; k < image.size[2]; ++k) {
+    for (std::size_t j = 0; j < image.size[1]; ++j) {
+      for (std::size_t i = 0; i < image.size[0]; ++i) {
+        const float value = static_cast<float>((i + 7 * j + 13 * k) % 50);
+        image.values[image.linear_index(i, j, k)] = fractional ? value + 0.25f : value;
+      }
+    }
+  }
+  return image;
+}
+
+void expect_same_geometry_and_values(const Image& written, const Image& read, double tolerance) {
+  ASSERT_EQ(read.size, written.size);
+  for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(read.spacing[axis], written.spacing[axis], tolerance);
+  for (std::size_t n = 0; n < 9; ++n) EXPECT_NEAR(read.direction[n], written.direction[n], tolerance) << "entry " << n;
+  // Both ends of the voxel grid land on the same physical points.
+  const auto& size = written.size;
+  expect_near(read.index_to_physical(index_of(0, 0, 0)), written.index_to_physical(index_of(0, 0, 0)), tolerance);
+  expect_near(read.index_to_physical(index_of(size[0] - 1, size[1] - 1, size[2] - 1)),
+              written.index_to_physical(index_of(size[0] - 1, size[1] - 1, size[2] - 1)), tolerance);
+  ASSERT_EQ(read.values.size(), written.values.size());
+  for (std::size_t n = 0; n < written.values.size(); ++n) {
+    ASSERT_EQ(read.values[n], written.values[n]) << "voxel " << n;
+  }
+}
+
+std::set<std::string> folder_listing(const fs::path& folder) {
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder)) names.insert(entry.path().filename().string());
+  return names;
+}
+
+// ----- real data -----------------------------------------------------------------------------
+
+TEST(ReadImage, CarotidLegacyVtkTakesTheScalarsNotTheVectors) {
+  const fs::path path = shared_data("volumes/vtkdata_carotid.vtk");
+  if (path.empty()) GTEST_SKIP() << "shared data volumes/vtkdata_carotid.vtk is absent";
+  const Image image = read_image(path);
+  EXPECT_EQ(image.size, (std::array<std::size_t, 3>{76, 49, 45}));
+  expect_near(image.spacing, {1.0, 1.0, 1.0}, 1e-12);
+  expect_near(image.origin, {100.0, 80.0, 1.0}, 1e-12);
+  const auto [low, high] = std::minmax_element(image.values.begin(), image.values.end());
+  // The scalars span 0..580; the velocity vectors would be about -22..17.
+  EXPECT_FLOAT_EQ(*low, 0.0f);
+  EXPECT_FLOAT_EQ(*high, 580.0f);
+}
+
+TEST(ReadImage, FrogTissueMetaImageLabels) {
+  const fs::path path = shared_data("volumes/vtkdata_frog/frogtissue.mhd");
+  if (path.empty()) GTEST_SKIP() << "shared data volumes/vtkdata_frog/frogtissue.mhd is absent";
+  const Image image = read_image(path);
+  EXPECT_EQ(image.size, (std::array<std::size_t, 3>{500, 470, 136}));
+  expect_near(image.spacing, {1.0, 1.0, 1.5}, 1e-12);
+  const std::set<float> labels(image.values.begin(), image.values.end());
+  EXPECT_EQ(labels.size(), 26u);  // background + 25 tissues
+  EXPECT_EQ(*labels.begin(), 0.0f);
+  EXPECT_EQ(*labels.rbegin(), 29.0f);
+  const auto labelled = std::count_if(image.values.begin(), image.values.end(), [](float v) { return v > 0.0f; });
+  EXPECT_EQ(labelled, 1154287);
+}
+
+TEST(ReadImage, NiftiTemplateKeepsItkLpsGeometry) {
+  const fs::path path = shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
+  if (path.empty()) GTEST_SKIP() << "shared data volumes/vtkdata_avg152T1_RL_nifti.nii.gz is absent";
+  const Image image = read_image(path);
+  EXPECT_EQ(image.size, (std::array<std::size_t, 3>{91, 109, 91}));
+  expect_near(image.spacing, {2.0, 2.0, 2.0}, 1e-9);
+  // Convention: anatomesh keeps ITK's LPS physical space. The file's RAS affine is
+  // diag(2,2,2) with origin (-90,-126,-72); ITK negates the first two physical axes, so in LPS
+  // the direction is diag(-1,-1,1) and the origin (90,126,-72).
+  expect_near(image.origin, {90.0, 126.0, -72.0}, 1e-4);
+  const std::array<double, 9> lps{-1, 0, 0, 0, -1, 0, 0, 0, 1};
+  for (std::size_t n = 0; n < 9; ++n) EXPECT_NEAR(image.direction[n], lps[n], 1e-6) << "entry " << n;
+  // The MNI origin (anterior commissure) is voxel (45, 63, 36), in RAS and LPS alike.
+  expect_near(image.index_to_physical(index_of(45, 63, 36)), {0.0, 0.0, 0.0}, 1e-4);
+  const auto [low, high] = std::minmax_element(image.values.begin(), image.values.end());
+  EXPECT_EQ(*low, 0.0f);
+  EXPECT_EQ(*high, 255.0f);
+}
+
+TEST(ReadImage, SliceStackDetachedNrrdHeader) {
+  const fs::path path = shared_data("slices/vtkdata_headsq/quarter.nhdr");
+  if (path.empty()) GTEST_SKIP() << "shared data slices/vtkdata_headsq/quarter.nhdr is absent";
+  const Image image = read_image(path);
+  EXPECT_EQ(image.size, (std::array<std::size_t, 3>{64, 64, 93}));
+  expect_near(image.spacing, {3.2, 3.2, 1.5}, 1e-12);
+  const auto [low, high] = std::minmax_element(image.values.begin(), image.values.end());
+  EXPECT_EQ(*low, 0.0f);
+  EXPECT_EQ(*high, 3926.0f);
+  EXPECT_EQ(std::set<float>(image.values.begin(), image.values.end()).size(), 2987u);
+}
+
+// ----- round trips -----------------------------------------------------------------------------
+
+class RoundTrip : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RoundTrip, KeepsRotatedFlippedGeometryAndValues) {
+  const TemporaryDirectory folder;
+  const Image image = make_test_image(rotated_flipped_direction(), /*fractional=*/true);
+  const fs::path path = folder / ("volume" + GetParam());
+  write_image(image, path, "float");
+  expect_same_geometry_and_values(image, read_image(path), 1e-6);
+}
+
+TEST_P(RoundTrip, EveryPixelTypeKeepsIntegerValues) {
+  const TemporaryDirectory folder;
+  Image image = make_test_image(rotated_flipped_direction());
+  for (const std::string type : {"uint8", "int16", "uint16", "float"}) {
+    Image typed = image;
+    // Values only the wider types hold.
+    if (type == "int16") typed.values[3] = -1234.0f;
+    if (type == "uint16") typed.values[3] = 60000.0f;
+    const fs::path path = folder / (type + GetParam());
+    write_image(typed, path, type);
+    expect_same_geometry_and_values(typed, read_image(path), 1e-6);
+  }
+}
+
+TEST_P(RoundTrip, LeavesOnlyTheTargetFiles) {
+  const TemporaryDirectory folder;
+  write_image(make_test_image(rotated_flipped_direction()), folder / ("volume" + GetParam()), "uint8");
+  std::set<std::string> expected{"volume" + GetParam()};
+  if (GetParam() == ".mhd") expected.insert("volume.zraw");
+  EXPECT_EQ(folder_listing(folder.path()), expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip, ::testing::Values(".nii", ".nii.gz", ".mha", ".mhd", ".nrrd"),
+                         [](const auto& info) {
+                           std::string name = info.param.substr(1);
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
+
+TEST(RoundTripLegacyVtk, IdentityDirectionKeepsGeometryAndValues) {
+  const TemporaryDirectory folder;
+  for (const std::string type : {"uint8", "int16", "uint16", "float"}) {
+    const Image image = make_test_image({1, 0, 0, 0, 1, 0, 0, 0, 1}, type == "float");
+    const fs::path path = folder / (type + ".vtk");
+    write_image(image, path, type);
+    expect_same_geometry_and_values(image, read_image(path), 1e-12);
+  }
+}
+
+TEST(RoundTripLegacyVtk, RotatedDirectionIsRefusedNotDropped) {
+  const TemporaryDirectory folder;
+  expect_error([&] { write_image(make_test_image(rotated_flipped_direction()), folder / "volume.vtk"); },
+               {"volume.vtk", "direction"});
+  EXPECT_TRUE(folder_listing(folder.path()).empty());
+}
+
+TEST(WriteImage, OverwritesAnExistingFile) {
+  const TemporaryDirectory folder;
+  Image image = make_test_image(rotated_flipped_direction());
+  write_image(image, folder / "volume.nrrd", "uint8");
+  image.values[0] = 42.0f;
+  write_image(image, folder / "volume.nrrd", "uint8");
+  EXPECT_EQ(read_image(folder / "volume.nrrd").values[0], 42.0f);
+}
+
+// ----- DICOM ------------------------------------------------------------------------------
+
+TEST(DicomSeries, RoundTripKeepsRotatedGeometry) {
+  const TemporaryDirectory folder;
+  std::array<double, 9> direction = rotated_flipped_direction();
+  direction[8] = 1.0;  // rotation only: a right-handed slice stack
+  Image image = make_test_image(direction);
+  image.values[5] = -300.0f;
+  const fs::path series = folder / "series";
+  write_dicom_series(image, series, "int16");
+  EXPECT_EQ(folder_listing(series).size(), image.size[2]);
+  expect_same_geometry_and_values(image, read_image(series), 1e-6);
+}
+
+TEST(DicomSeries, FlippedSliceOrderReadsBackReversedAtTheSamePlaces) {
+  const TemporaryDirectory folder;
+  const Image image = make_test_image(rotated_flipped_direction());
+  write_dicom_series(image, folder / "series", "uint8");
+  const Image read = read_image(folder / "series");
+  ASSERT_EQ(read.size, image.size);
+  const std::size_t last = image.size[2] - 1;
+  for (std::size_t k = 0; k < image.size[2]; ++k) {
+    for (std::size_t j = 0; j < image.size[1]; ++j) {
+      for (std::size_t i = 0; i < image.size[0]; ++i) {
+        ASSERT_EQ(read.at(i, j, k), image.at(i, j, last - k));
+      }
+    }
+  }
+  expect_near(read.index_to_physical(index_of(0, 0, 0)), image.index_to_physical(index_of(0, 0, last)), 1e-6);
+  expect_near(read.index_to_physical(index_of(6, 5, last)), image.index_to_physical(index_of(6, 5, 0)), 1e-6);
+  EXPECT_NEAR(read.direction[8], -image.direction[8], 1e-9);
+}
+
+TEST(DicomSeries, RefusesFloatAndNonEmptyFolders) {
+  const TemporaryDirectory folder;
+  const Image image = make_test_image(rotated_flipped_direction());
+  expect_error([&] { write_dicom_series(image, folder / "series", "float"); }, {"series", "integers"});
+  fs::create_directory(folder / "occupied");
+  write_text_file(folder / "occupied" / "note.txt", "x");
+  expect_error([&] { write_dicom_series(image, folder / "occupied"); }, {"occupied", "not an empty folder"});
+}
+
+// ----- failures -----------------------------------------------------------------------------
+
+TEST(ReadImageErrors, MissingFileIsNamed) {
+  expect_error([] { read_image("/nonexistent/brain.nii.gz"); }, {"/nonexistent/brain.nii.gz", "not found"});
+}
+
+TEST(ReadImageErrors, GarbageFilesAreNamedWithTheSupportedFormats) {
+  const TemporaryDirectory folder;
+  for (const std::string name : {"garbage.nii", "garbage.nii.gz", "garbage.mha", "garbage.nrrd", "garbage.xyz"}) {
+    write_text_file(folder / name, "this is not an image\n");
+    expect_error([&] { read_image(folder / name); }, {name});
+  }
+  expect_error([&] { read_image(folder / "garbage.xyz"); }, {"supported", "NIfTI", "DICOM"});
+  write_text_file(folder / "garbage.vtk", "this is not an image\n");
+  expect_error([&] { read_image(folder / "garbage.vtk"); }, {"garbage.vtk", "legacy VTK"});
+}
+
+TEST(ReadImageErrors, EmptyFolderHasNoDicomSeries) {
+  const TemporaryDirectory folder;
+  expect_error([&] { read_image(folder.path()); }, {folder.path().string(), "no DICOM series"});
+}
+
+TEST(ReadImageErrors, TruncatedDataIsNamed) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "short.mhd",
+                  "ObjectType = Image\nNDims = 3\nDimSize = 10 10 10\nElementType = MET_UCHAR\n"
+                  "ElementDataFile = short.raw\n");
+  write_text_file(folder / "short.raw", std::string(99, 'x'));
+  expect_error([&] { read_image(folder / "short.mhd"); }, {"short.mhd"});
+}
+
+TEST(ReadImageErrors, TwoDimensionalImage) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "slice.mha",
+                  "ObjectType = Image\nNDims = 2\nDimSize = 4 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                      std::string(12, '\1'));
+  expect_error([&] { read_image(folder / "slice.mha"); }, {"slice.mha", "2D image", "4x3"});
+  // One voxel thick counts as 2D too.
+  Image thin = make_test_image({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  thin.size[2] = 1;
+  thin.values.resize(thin.voxel_count());
+  write_image(thin, folder / "thin.nrrd");
+  expect_error([&] { read_image(folder / "thin.nrrd"); }, {"thin.nrrd", "2D image", "7x6x1"});
+}
+
+TEST(ReadImageErrors, EmptyImage) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "empty.vtk",
+                  "# vtk DataFile Version 3.0\nempty\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 0 4 4\n"
+                  "SPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 0\nSCALARS s float\nLOOKUP_TABLE default\n");
+  expect_error([&] { read_image(folder / "empty.vtk"); }, {"empty.vtk", "empty image", "0x4x4"});
+  write_text_file(folder / "empty.mha",
+                  "ObjectType = Image\nNDims = 3\nDimSize = 4 0 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n");
+  expect_error([&] { read_image(folder / "empty.mha"); }, {"empty.mha", "empty image", "4x0x3"});
+}
+
+TEST(ReadImageErrors, MultiComponentImageGivesTheCount) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "rgb.mha",
+                  "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementNumberOfChannels = 3\n"
+                  "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                      std::string(24, '\1'));
+  expect_error([&] { read_image(folder / "rgb.mha"); }, {"rgb.mha", "3 components"});
+}
+
+TEST(ReadImageErrors, FourDimensionalImage) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "series.mha",
+                  "ObjectType = Image\nNDims = 4\nDimSize = 2 2 2 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                      std::string(24, '\1'));
+  expect_error([&] { read_image(folder / "series.mha"); }, {"series.mha", "4D image"});
+}
+
+// ----- legacy VTK details -------------------------------------------------------------------------
+
+const char* kVtkHeader =
+    "# vtk DataFile Version 3.0\nhand made\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n"
+    "SPACING 1 2 3\nORIGIN -1 -2 -3\nPOINT_DATA 8\n";
+
+TEST(LegacyVtk, VectorsBeforeScalarsAreSkipped) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "flow.vtk", std::string(kVtkHeader) + "VECTORS velocity float\n" +
+                                           "1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24\n"
+                                           "SCALARS speed short\nLOOKUP_TABLE default\n0 10 20 30 40 50 60 70\n");
+  const Image image = read_image(folder / "flow.vtk");
+  expect_near(image.spacing, {1, 2, 3}, 0.0);
+  expect_near(image.origin, {-1, -2, -3}, 0.0);
+  EXPECT_EQ(image.values, (std::vector<float>{0, 10, 20, 30, 40, 50, 60, 70}));
+}
+
+TEST(LegacyVtk, VectorsOnlyOrMultiComponentScalarsAreRefused) {
+  const TemporaryDirectory folder;
+  std::string vectors = std::string(kVtkHeader) + "VECTORS velocity float\n";
+  for (int n = 0; n < 24; ++n) vectors += "1 ";
+  write_text_file(folder / "vectors.vtk", vectors + "\n");
+  expect_error([&] { read_image(folder / "vectors.vtk"); }, {"vectors.vtk", "no SCALARS"});
+  std::string colours = std::string(kVtkHeader) + "SCALARS colour float 3\nLOOKUP_TABLE default\n";
+  for (int n = 0; n < 24; ++n) colours += "0.5 ";
+  write_text_file(folder / "rgb.vtk", colours + "\n");
+  expect_error([&] { read_image(folder / "rgb.vtk"); }, {"rgb.vtk", "3 components"});
+}
+
+// ----- NRRD with space + spacings (the slice-stack style), built by hand --------------------------
+
+TEST(NrrdRepair, DetachedFileListAndAttachedData) {
+  const TemporaryDirectory folder;
+  // Two 2x2 slices of uint8, listed one file each.
+  write_text_file(folder / "a.raw", std::string("\x01\x02\x03\x04", 4));
+  write_text_file(folder / "b.raw", std::string("\x05\x06\x07\x08", 4));
+  write_text_file(folder / "list.nhdr",
+                  "NRRD0004\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 0.25 2\ntype: uchar\nencoding: raw\n"
+                  "space: left-posterior-superior\ndata file: LIST\na.raw\nb.raw\n");
+  const Image listed = read_image(folder / "list.nhdr");
+  expect_near(listed.spacing, {0.5, 0.25, 2.0}, 1e-12);
+  EXPECT_EQ(listed.values, (std::vector<float>{1, 2, 3, 4, 5, 6, 7, 8}));
+  write_text_file(folder / "attached.nrrd",
+                  "NRRD0004\ndimension: 3\nsizes: 2 2 2\nspacings: 1 1 3\ntype: uchar\nencoding: raw\n"
+                  "space: 3D-left-handed\n\n" +
+                      std::string("\x08\x07\x06\x05\x04\x03\x02\x01", 8));
+  const Image attached = read_image(folder / "attached.nrrd");
+  expect_near(attached.spacing, {1.0, 1.0, 3.0}, 1e-12);
+  EXPECT_EQ(attached.values, (std::vector<float>{8, 7, 6, 5, 4, 3, 2, 1}));
+}
+
+// ----- write failures -------------------------------------------------------------------------
+
+TEST(WriteImageErrors, ChoicesAreListed) {
+  const TemporaryDirectory folder;
+  const Image image = make_test_image(rotated_flipped_direction());
+  expect_error([&] { write_image(image, folder / "volume.png"); }, {"volume.png", ".nii.gz", ".nrrd"});
+  expect_error([&] { write_image(image, folder / "volume.nrrd", "int64"); }, {"volume.nrrd", "int64", "uint16"});
+  expect_error([&] { write_image(image, folder / "missing" / "volume.nrrd"); }, {"volume.nrrd", "does not exist"});
+  Image bright = image;
+  bright.values[image.linear_index(1, 2, 3)] = 300.0f;
+  expect_error([&] { write_image(bright, folder / "bright.nrrd", "uint8"); }, {"bright.nrrd", "1 2 3", "300"});
+  EXPECT_TRUE(folder_listing(folder.path()).empty());
+}
+
+}  // namespace
+}  // namespace anatomesh

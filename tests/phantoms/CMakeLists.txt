@@ -1,0 +1,1 @@
+anatomesh_add_test(phantoms_tests SOURCES phantoms_test.cpp LIBRARIES anatomesh_phantoms)
