@@ -6,6 +6,7 @@
 
 #include "anatomesh/mesh_io/surface_io.h"
 #include "anatomesh/simplification/simplify.h"
+#include "anatomesh/verification/hausdorff.h"
 
 int main(int argc, char** argv) {
   using namespace anatomesh;
@@ -14,18 +15,23 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double relative = std::atof(argv[1]);
-  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | refusals (top) |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | measured Hausdorff (mm) | refusals (top) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 2; i < argc; ++i) {
     try {
       SurfaceMesh mesh = read_surface(argv[i]);
+      const SurfaceMesh input = mesh;
       const auto np = mesh.vertex_count(), ne = mesh.triangle_count();
-      const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative});
+      const int passes = std::getenv("PASSES") ? std::atoi(std::getenv("PASSES")) : 4;
+      const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative, .passes = passes});
       std::size_t top = 0;
       for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
         if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;
       }
-      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %s %zu |\n", argv[i], np, ne, report.hausdorff_mm,
-                  report.output_vertex_count, report.output_triangle_count, report.seconds,
+      const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %.4g (%.3f eps; out %.3f in %.3f) | %s %zu |\n", argv[i], np, ne,
+                  report.hausdorff_mm, report.output_vertex_count, report.output_triangle_count, report.seconds, measured.max_mm,
+                  measured.max_mm / report.hausdorff_mm, measured.from_first_max_mm / report.hausdorff_mm,
+                  measured.from_second_max_mm / report.hausdorff_mm,
                   std::string(simplify_refusal_name(static_cast<SimplifyRefusal>(top))).c_str(), report.refusal_counts[top]);
     } catch (const std::exception& error) {
       std::printf("| %s | failed: %s |\n", argv[i], error.what());

@@ -147,7 +147,7 @@ Mask label_mask(const Image& image, const std::vector<std::int32_t>& requested, 
 
 // Grey-image mode: a padded field where inside is "value > iso" whatever the side, so the
 // rest of the code has one convention. Values exactly at the threshold are outside (the
-// test is strict) and are nudged one float step below the iso-value, because VTK counts a value
+// test is strict) and are nudged a thousandth below the iso-value, because VTK counts a value
 // equal to the iso-value as inside. NaN voxels are outside.
 std::vector<float> threshold_field(const Image& image, double threshold, InsideSide side,
                                    const std::array<std::size_t, 3>& padded, double& iso) {
@@ -170,7 +170,10 @@ std::vector<float> threshold_field(const Image& image, double threshold, InsideS
         if (static_cast<double>(value) > iso) {
           ++inside_count;
         } else if (static_cast<double>(value) == iso) {
-          value = std::nextafter(value, -std::numeric_limits<float>::infinity());
+          // One float step would leave the vertices of every edge through this voxel within
+          // 1e-5 voxel of each other, and rounding then makes their tiny triangles cross; a
+          // thousandth of the value keeps them a few thousandths of a voxel apart.
+          value = static_cast<float>(iso - 1e-3 * (std::abs(iso) + 1.0));
         }
         out[i] = value;
       }

@@ -32,6 +32,11 @@ using simplification::triangle_quality;
 using simplification::triangles_overlap;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
+// Both envelope checks are exact only at their samples; between samples the distance can rise a
+// little (the distance to a piecewise-linear surface bends at its creases). Working to 90% of ε
+// keeps the densely measured distance within ε on every surface of the Table I benchmark (at
+// 100% it reached 1.13 ε on the hip bone, at 90% at most 1.006 ε, within the 2% sampling slack).
+constexpr double kWorkingFraction = 0.9;
 constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabelInterface | kEdgeRequired;
 
 // The frozen input surface.
@@ -64,8 +69,8 @@ class Simplifier {
  public:
   Simplifier(SurfaceMesh& mesh, const SimplifyOptions& options, double epsilon)
       : mesh_(mesh),
-        epsilon_(epsilon),
-        epsilon_squared_(epsilon * epsilon),
+        epsilon_(kWorkingFraction * epsilon),
+        epsilon_squared_(epsilon_ * epsilon_),
         cos_normal_(std::cos(options.normal_angle_deg * std::acos(-1.0) / 180.0)),
         min_quality_(options.min_quality) {
     build_reference();
@@ -170,9 +175,25 @@ void Simplifier::build_samples() {
     triangle_first_sample_[t] = s;
   };
   for (std::uint32_t v = 0; v < vertex_count; ++v) attach(reference_.positions[v], vertex_hint_[v]);
+  // Each input triangle is sampled on a barycentric grid about ε apart (its corners are the
+  // vertex samples above): the distance from the input to the result is a minimum over result
+  // triangles, so it can peak inside an input triangle that straddles a crease of the result.
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const auto& tri = reference_.triangles[t];
-    attach((reference_.positions[tri[0]] + reference_.positions[tri[1]] + reference_.positions[tri[2]]) / 3.0, t);
+    const Vector3 &a = reference_.positions[tri[0]], &b = reference_.positions[tri[1]], &c = reference_.positions[tri[2]];
+    const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 1, 6);
+    if (n == 1) {
+      attach((a + b + c) / 3.0, t);
+      continue;
+    }
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        const int l = n - i - j;
+        if (i == n || j == n || l == n) continue;
+        attach((static_cast<double>(i) * a + static_cast<double>(j) * b + static_cast<double>(l) * c) / static_cast<double>(n), t);
+      }
+    }
   }
 }
 
@@ -311,10 +332,9 @@ bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed) {
   for (const Candidate& k : changed) {
     const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
                                                squared_norm(k.points[0] - k.points[2])}));
-    // Grid step about ε along the longest edge, between 2 and 5 divisions: the deviation of a
-    // flat triangle from a smooth surface varies slowly across it, and the verification's much
-    // denser sampling of the result measures what this grid misses.
-    const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 5);
+    // Grid step about ε along the longest edge, between 2 and 8 divisions; the verification's
+    // much denser sampling of the result measures what this grid misses.
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
     std::uint32_t hint = vertex_hint_[k.vertices[0]];
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; i + j <= n; ++j) {
@@ -353,13 +373,17 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
           target = k.triangle;
         }
       }
-      for (std::uint32_t u : neighbours) {
-        const auto v = mesh_.triangle(TriangleId(u));
-        const double d = squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
-                                                      mesh_.position(VertexId(v[2])));
-        if (d < best) {
-          best = d;
-          target = u;
+      // The unchanged neighbours only when no changed triangle is within ε: a sample stays
+      // attached to the piece of surface that replaced its triangle whenever it can.
+      if (!(best <= epsilon_squared_)) {
+        for (std::uint32_t u : neighbours) {
+          const auto v = mesh_.triangle(TriangleId(u));
+          const double d = squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                                        mesh_.position(VertexId(v[2])));
+          if (d < best) {
+            best = d;
+            target = u;
+          }
         }
       }
       if (!(best <= epsilon_squared_)) {
@@ -397,7 +421,18 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
   std::sort(other_ball_.begin(), other_ball_.end());
   other_ball_.erase(std::unique(other_ball_.begin(), other_ball_.end()), other_ball_.end());
   for (const Candidate& k : changed) {
+    const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
+    const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
     for (std::uint32_t u : other_ball_) {
+      const auto box_vertices = mesh_.triangle(TriangleId(u));
+      const Vector3& q0 = mesh_.position(VertexId(box_vertices[0]));
+      const Vector3& q1 = mesh_.position(VertexId(box_vertices[1]));
+      const Vector3& q2 = mesh_.position(VertexId(box_vertices[2]));
+      const Vector3 other_low = component_min(component_min(q0, q1), q2), other_high = component_max(component_max(q0, q1), q2);
+      if (other_low.x > high.x || other_low.y > high.y || other_low.z > high.z || other_high.x < low.x || other_high.y < low.y ||
+          other_high.z < low.z) {
+        continue;
+      }
       bool skip = false;
       for (const Candidate& other : changed) skip |= other.triangle == u;
       const auto v = mesh_.triangle(TriangleId(u));

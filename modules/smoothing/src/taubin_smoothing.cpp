@@ -156,10 +156,11 @@ double mean_dihedral_deviation_deg(const SurfaceMesh& mesh) {
     if (!o.valid() || o.index() < c || !mesh.is_triangle_alive(SurfaceMesh::triangle_of(corner))) continue;
     const Vector3 n0 = normalized(mesh.triangle_normal_unnormalized(SurfaceMesh::triangle_of(corner)));
     const Vector3 n1 = normalized(mesh.triangle_normal_unnormalized(SurfaceMesh::triangle_of(o)));
-    angle_sum += std::acos(std::clamp(dot(n0, n1), -1.0, 1.0));
+    const double angle = std::acos(std::clamp(dot(n0, n1), -1.0, 1.0));
+    angle_sum += angle * angle;
     ++edge_count;
   }
-  return edge_count ? angle_sum / edge_count * 180.0 / std::acos(-1.0) : 0.0;
+  return edge_count ? std::sqrt(angle_sum / edge_count) * 180.0 / std::acos(-1.0) : 0.0;
 }
 
 SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options, const Logger& logger) {

@@ -38,7 +38,9 @@ struct SmoothingReport {
   double volume_change_percent = 0.0;
   double max_displacement_mm = 0.0;
   double mean_displacement_mm = 0.0;
-  // Mean angle (degrees) between the normals of adjacent triangles: the staircase roughness.
+  // Root-mean-square angle (degrees) between the normals of edge-adjacent triangles: voxel
+  // staircases are few edges with large angles, which the square weights (a plain mean can rise
+  // as smoothing spreads curvature evenly over a round object).
   double roughness_before_deg = 0.0;
   double roughness_after_deg = 0.0;
   double seconds = 0.0;
@@ -50,7 +52,7 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
 
 // Signed volume enclosed by a closed, outward surface (divergence theorem), mm³.
 double enclosed_volume(const SurfaceMesh& mesh);
-// Mean angle between the normals of edge-adjacent triangles, degrees.
+// Root-mean-square angle between the normals of edge-adjacent triangles, degrees.
 double mean_dihedral_deviation_deg(const SurfaceMesh& mesh);
 
 }  // namespace anatomesh

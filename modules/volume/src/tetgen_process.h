@@ -1,0 +1,30 @@
+// Private to the volume module: runs TetGen on a plain surface description in a child process.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "anatomesh/core/surface_mesh.h"
+#include "anatomesh/core/tet_mesh.h"
+
+namespace anatomesh::volume_detail {
+
+// A piecewise linear complex of triangles, in TetGen's terms.
+struct TetGenInput {
+  std::vector<Vector3> points;
+  std::vector<TriangleVertices> triangles;    // indices into points
+  std::vector<std::int32_t> triangle_labels;  // TetGen facet markers
+};
+
+// Runs tetrahedralize(switches) on `input` in a forked child process, so that TetGen's
+// aborts (it keeps its asserts) and crashes (it double-frees on crossing facets) cannot
+// take the caller down.  Returns TetGen's output as it comes: tetrahedra in TetGen's
+// orientation, TetGen's region numbers (with -A and no region list TetGen numbers the
+// enclosed subdomains 1, 2, ...) as region labels, and TetGen's boundary faces with their
+// facet markers.  Throws Error, naming the switches, when TetGen reports an error, is killed by
+// a signal, exits abnormally, produces no or malformed output, or runs longer than
+// `timeout_seconds` (the child is then killed).
+TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double timeout_seconds);
+
+}  // namespace anatomesh::volume_detail

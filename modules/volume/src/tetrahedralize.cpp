@@ -1,0 +1,289 @@
+// Tetrahedralizes a closed labelled surface: option checks, the surface pre-flight check,
+// TetGen in a child process, the adoption of its output (the promise that the surface is
+// kept, orientation, boundary labels) and the region labels.
+#include "anatomesh/volume/tetrahedralize.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/timer.h"
+#include "anatomesh/verification/self_intersection.h"
+#include "anatomesh/verification/surface_check.h"
+#include "region_labels.h"
+#include "tetgen_process.h"
+
+namespace anatomesh {
+namespace {
+
+using volume_detail::TetGenInput;
+
+// The crossing pairs named in a refusal.
+constexpr std::size_t kReportedPairs = 10;
+
+std::string number_text(double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
+void check_options(const VolumeOptions& options) {
+  auto refuse = [](const std::string& field, double value, const std::string& range) {
+    throw Error("VolumeOptions." + field + " = " + number_text(value) + " is out of range: " + range);
+  };
+  if (!std::isfinite(options.quality) || (options.quality != 0.0 && options.quality < 1.0)) {
+    refuse("quality", options.quality, "0 (no refinement) or a radius-edge ratio >= 1.0");
+  }
+  if (!(options.min_dihedral_deg >= 0.0 && options.min_dihedral_deg <= 18.0)) {
+    refuse("min_dihedral_deg", options.min_dihedral_deg, "[0, 18] degrees (larger bounds may keep TetGen from finishing)");
+  }
+  if (!std::isfinite(options.max_volume_mm3) || options.max_volume_mm3 < 0.0) {
+    refuse("max_volume_mm3", options.max_volume_mm3, "0 (no bound) or a positive volume in mm³");
+  }
+  if (!std::isfinite(options.timeout_seconds) || !(options.timeout_seconds > 0.0)) {
+    refuse("timeout_seconds", options.timeout_seconds, "a positive number of seconds");
+  }
+}
+
+// A number as TetGen's switch parser reads it: it accepts only digits and '.' after -q
+// (no exponent), so fixed notation with the trailing zeros removed.
+std::string switch_number(double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.6f", value);
+  std::string number = text;
+  while (number.back() == '0') number.pop_back();
+  if (number.back() == '.') number.pop_back();
+  return number;
+}
+
+// p: the input is a piecewise linear complex; Y: no Steiner points on it (the surface is
+// kept exactly); q<ratio>/<dihedral>: quality refinement; a<volume>: volume bound (-a
+// also accepts an exponent); A: number the enclosed subdomains; Q: quiet.
+std::string make_switches(const VolumeOptions& options) {
+  std::string switches = "pY";
+  if (options.quality > 0.0) {
+    switches += "q" + switch_number(options.quality) + "/" + switch_number(options.min_dihedral_deg);
+  }
+  if (options.max_volume_mm3 > 0.0) {
+    char text[64];
+    std::snprintf(text, sizeof(text), "a%.9g", options.max_volume_mm3);
+    switches += text;
+  }
+  return switches + "AQ";
+}
+
+std::string edge_list(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+  std::string text;
+  for (const auto& [a, b] : edges) text += (text.empty() ? "" : ", ") + std::to_string(a) + "-" + std::to_string(b);
+  return text;
+}
+
+std::string id_list(const std::vector<std::uint32_t>& ids) {
+  std::string text;
+  for (std::uint32_t id : ids) text += (text.empty() ? "" : ", ") + std::to_string(id);
+  return text;
+}
+
+// Refuses a surface TetGen cannot mesh safely, naming the offending elements.  All
+// problems are listed together, so one round of repair can address them all.
+void preflight(const SurfaceMesh& surface, const Logger& logger) {
+  const SurfaceCheckReport check = check_surface(surface);
+  std::vector<std::string> problems;
+  if (check.boundary_edge_count > 0) {
+    problems.push_back("it is not closed: " + std::to_string(check.boundary_edge_count) +
+                       " open edges (of one triangle only), e.g. between vertices " +
+                       edge_list(check.boundary_edge_examples));
+  }
+  if (check.non_manifold_edge_count > 0) {
+    problems.push_back(std::to_string(check.non_manifold_edge_count) +
+                       " non-manifold edges (of three or more triangles), e.g. between vertices " +
+                       edge_list(check.non_manifold_edge_examples));
+  }
+  if (check.non_manifold_vertex_count > 0) {
+    problems.push_back(std::to_string(check.non_manifold_vertex_count) +
+                       " non-manifold vertices (where separate fans of triangles meet), e.g. vertices " +
+                       id_list(check.non_manifold_vertex_examples));
+  }
+  if (!check.consistently_oriented) problems.push_back("its triangles are not consistently oriented");
+  if (check.degenerate_triangle_count > 0) {
+    problems.push_back(std::to_string(check.degenerate_triangle_count) + " degenerate (zero-area) triangles, e.g. triangles " +
+                       id_list(check.degenerate_triangle_examples));
+  }
+  if (check.duplicate_triangle_count > 0) {
+    problems.push_back(std::to_string(check.duplicate_triangle_count) +
+                       " duplicate triangles (the same three vertices as another), e.g. triangles " +
+                       id_list(check.duplicate_triangle_examples));
+  }
+  const SelfIntersectionReport crossings = find_self_intersections(surface, kReportedPairs);
+  if (crossings.intersecting_pair_count > 0) {
+    std::string pairs;
+    for (const auto& [a, b] : crossings.pairs) pairs += (pairs.empty() ? "" : ", ") + std::to_string(a) + " and " + std::to_string(b);
+    problems.push_back(std::to_string(crossings.intersecting_pair_count) +
+                       " pairs of intersecting triangles, e.g. triangles " + pairs);
+  }
+  if (!problems.empty()) {
+    std::string message = "surface cannot be tetrahedralized: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) message += (i ? "; " : "") + problems[i];
+    throw Error(message);
+  }
+  if (!check.outward) {
+    logger.warning("surface is not oriented outwards (a closed component has negative volume); meshing anyway");
+  }
+}
+
+// The live triangles with the referenced vertices renumbered densely in slot order.
+TetGenInput make_input(const SurfaceMesh& surface, std::vector<std::uint32_t>& input_triangle_ids) {
+  TetGenInput input;
+  std::vector<std::uint32_t> renumbered(surface.vertex_slot_count(), SurfaceMesh::kNoVertex);
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (!surface.is_triangle_alive(TriangleId(t))) continue;
+    for (std::uint32_t v : surface.triangle(TriangleId(t))) renumbered[v] = 0;
+  }
+  for (std::uint32_t v = 0; v < surface.vertex_slot_count(); ++v) {
+    if (renumbered[v] == SurfaceMesh::kNoVertex) continue;
+    renumbered[v] = static_cast<std::uint32_t>(input.points.size());
+    input.points.push_back(surface.position(VertexId(v)));
+  }
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (!surface.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = surface.triangle(TriangleId(t));
+    input.triangles.push_back({renumbered[v[0]], renumbered[v[1]], renumbered[v[2]]});
+    input.triangle_labels.push_back(surface.label(TriangleId(t)));
+    input_triangle_ids.push_back(t);
+  }
+  return input;
+}
+
+// Checks that TetGen kept the surface and gives its output our conventions: the surface
+// points first and unchanged, the boundary triangles as the input triangles (their
+// order, orientation and labels), positive tetrahedra.  Region labels stay TetGen's
+// subdomain numbers (see label_regions).
+TetMesh adopt_tetgen_output(TetMesh raw, const TetGenInput& input, const std::vector<std::uint32_t>& triangle_ids,
+                            const std::string& switches, const Logger& logger) {
+  auto slot = [&](std::uint32_t t) { return std::to_string(triangle_ids[t]); };
+  const std::string who = "TetGen (switches \"" + switches + "\")";
+  const std::size_t surface_points = input.points.size();
+  if (raw.tetrahedra.empty()) {
+    throw Error(who + " returned no tetrahedra: the surface encloses no volume TetGen could find (is it closed?)");
+  }
+  if (raw.points.size() < surface_points) {
+    throw Error(who + " returned " + std::to_string(raw.points.size()) + " points for a surface of " +
+                std::to_string(surface_points));
+  }
+  for (std::size_t i = 0; i < surface_points; ++i) {
+    if (!(raw.points[i] == input.points[i])) {
+      throw Error(who + " moved or renumbered surface point " + std::to_string(i));
+    }
+  }
+
+  // Every TetGen boundary face must be one input triangle, and every input triangle must
+  // come back once: then -Y held and no Steiner point landed on the surface.
+  std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> by_vertices(input.triangles.size());
+  for (std::uint32_t t = 0; t < input.triangles.size(); ++t) {
+    by_vertices[t] = {input.triangles[t], t};
+    std::sort(by_vertices[t].first.begin(), by_vertices[t].first.end());
+  }
+  std::sort(by_vertices.begin(), by_vertices.end());
+  std::vector<char> returned(input.triangles.size(), 0);
+  for (std::size_t f = 0; f < raw.boundary_triangles.size(); ++f) {
+    std::array<std::uint32_t, 3> key = raw.boundary_triangles[f];
+    std::sort(key.begin(), key.end());
+    const auto found = std::lower_bound(by_vertices.begin(), by_vertices.end(), std::make_pair(key, 0u));
+    if (found == by_vertices.end() || found->first != key) {
+      throw Error(who + " changed the surface: its boundary face (" + std::to_string(key[0]) + ", " +
+                  std::to_string(key[1]) + ", " + std::to_string(key[2]) + ") is not a surface triangle");
+    }
+    const std::uint32_t t = found->second;
+    if (returned[t]++) throw Error(who + " returned surface triangle " + slot(t) + " twice");
+    if (raw.boundary_labels[f] != input.triangle_labels[t]) {
+      throw Error(who + " returned surface triangle " + slot(t) + " with marker " +
+                  std::to_string(raw.boundary_labels[f]) + " instead of its label " + std::to_string(input.triangle_labels[t]));
+    }
+  }
+  const auto missing = std::find(returned.begin(), returned.end(), 0);
+  if (missing != returned.end()) {
+    throw Error(who + " lost surface triangle " + slot(static_cast<std::uint32_t>(missing - returned.begin())) +
+                " (it is not a boundary face of the volume)");
+  }
+  raw.boundary_triangles = input.triangles;
+  raw.boundary_labels = input.triangle_labels;
+
+  // TetGen 1.5 lists tetrahedra with det[p1-p0, p2-p0, p3-p0] > 0, our convention; the
+  // check is per tetrahedron so that a rounding-level sliver is oriented by the same
+  // floating-point volume that validate() and the solvers compute.
+  std::size_t flipped = 0;
+  for (auto& tet : raw.tetrahedra) {
+    if (tetrahedron_signed_volume(raw.points[tet[0]], raw.points[tet[1]], raw.points[tet[2]], raw.points[tet[3]]) < 0.0) {
+      std::swap(tet[2], tet[3]);
+      ++flipped;
+    }
+  }
+  if (flipped > 0) logger.debug("turned " + std::to_string(flipped) + " negatively oriented TetGen tetrahedra around");
+
+  return raw;
+}
+
+// TetGen cannot refine next to the kept surface (see VolumeOptions); say so when it shows.
+void warn_about_unmet_bounds(const TetQualityReport& quality, const VolumeOptions& options, const Logger& logger) {
+  if (options.quality > 0.0 && quality.max_radius_edge_ratio > options.quality) {
+    logger.warning("the largest radius-edge ratio is " + number_text(quality.max_radius_edge_ratio) +
+                   ", above the bound " + number_text(options.quality) +
+                   " (TetGen may not split tetrahedra that rest on coarse surface triangles)");
+  }
+  if (options.quality > 0.0 && options.min_dihedral_deg > 0.0 && quality.min_dihedral_deg < options.min_dihedral_deg) {
+    logger.info("the smallest dihedral angle is " + number_text(quality.min_dihedral_deg) + " degrees, below the target " +
+                number_text(options.min_dihedral_deg));
+  }
+  if (options.max_volume_mm3 > 0.0 && quality.max_volume_mm3 > options.max_volume_mm3) {
+    logger.warning("the largest tetrahedron has " + number_text(quality.max_volume_mm3) + " mm³, above the bound " +
+                   number_text(options.max_volume_mm3) +
+                   " mm³ (TetGen may not split tetrahedra that rest on coarse surface triangles)");
+  }
+}
+
+}  // namespace
+
+TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& options, VolumeReport* report,
+                               const Logger& logger) {
+  const Stopwatch stopwatch;
+  check_options(options);
+  if (surface.triangle_count() < 4) {
+    throw Error("surface cannot be tetrahedralized: it has " + std::to_string(surface.triangle_count()) +
+                " triangles (a closed surface needs at least 4)");
+  }
+  if (options.preflight) preflight(surface, logger);
+
+  std::vector<std::uint32_t> triangle_ids;
+  TetGenInput input = make_input(surface, triangle_ids);
+  const std::string switches = make_switches(options);
+  logger.info("tetrahedralizing " + std::to_string(input.triangles.size()) + " triangles with TetGen -" + switches);
+
+  const Stopwatch tetgen_stopwatch;
+  TetMesh raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds);
+  const double tetgen_seconds = tetgen_stopwatch.seconds();
+  TetMesh mesh = adopt_tetgen_output(std::move(raw), input, triangle_ids, switches, logger);
+  volume_detail::label_regions(mesh, input, surface, logger);
+  if (const std::string problem = mesh.validate(); !problem.empty()) {
+    throw Error("TetGen (switches \"" + switches + "\") produced an invalid mesh: " + problem);
+  }
+  const TetQualityReport quality = measure_tet_quality(mesh);
+  warn_about_unmet_bounds(quality, options, logger);
+  if (report != nullptr) {
+    report->tetgen_switches = switches;
+    report->quality = quality;
+    report->tetgen_seconds = tetgen_seconds;
+    report->surface_triangle_count = input.triangles.size();
+    report->steiner_point_count = mesh.points.size() - input.points.size();
+    report->seconds = stopwatch.seconds();
+  }
+  logger.info("TetGen made " + std::to_string(mesh.tetrahedra.size()) + " tetrahedra on " +
+              std::to_string(mesh.points.size()) + " points");
+  return mesh;
+}
+
+}  // namespace anatomesh

@@ -1,0 +1,375 @@
+// The anatomesh command line: `run` for configs and batches, one-shot subcommands per stage whose
+// flags are generated from the configuration table, `info`, and `config-docs`.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/timer.h"
+#include "anatomesh/image_io/image_io.h"
+#include "anatomesh/mesh_io/atomic_file.h"
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/mesh_io/volume_io.h"
+#include "anatomesh/pipeline/config.h"
+#include "anatomesh/pipeline/label_boundary_distance.h"
+#include "anatomesh/pipeline/report.h"
+#include "anatomesh/pipeline/runner.h"
+
+namespace {
+
+using namespace anatomesh;
+using namespace anatomesh::pipeline;
+
+class ConsoleLogger final : public Logger {
+ public:
+  explicit ConsoleLogger(spdlog::level::level_enum level) : sink_(spdlog::stderr_color_mt("anatomesh")) {
+    sink_->set_level(level);
+    sink_->set_pattern("%^[%l]%$ %v");
+  }
+  void log(LogLevel level, std::string_view message) const override {
+    switch (level) {
+      case LogLevel::kDebug: sink_->debug(message); break;
+      case LogLevel::kInfo: sink_->info(message); break;
+      case LogLevel::kWarning: sink_->warn(message); break;
+    }
+  }
+
+ private:
+  std::shared_ptr<spdlog::logger> sink_;
+};
+
+// Flags of one config section, added to a subcommand from the table; values are parsed by the
+// same code as YAML so the command line and configs accept exactly the same things.
+class SectionFlags {
+ public:
+  SectionFlags(CLI::App& command, std::string_view section, const std::vector<std::string_view>& skip = {}) {
+    for (const KeyDescriptor* key : section_keys(section)) {
+      if (std::find(skip.begin(), skip.end(), key->name) != skip.end()) continue;
+      std::string help(key->help);
+      if (!key->unit.empty()) help += " [" + std::string(key->unit) + "]";
+      if (!std::holds_alternative<std::monostate>(key->default_value)) help += " (default " + format_value(key->default_value) + ")";
+      if (key->type == ValueType::kBool) {
+        const std::string flag = key->cli_flag();
+        command.add_flag(flag + ",!--no-" + flag.substr(2), booleans_[key], help);
+      } else {
+        auto* option = command.add_option(key->cli_flag(), values_[key], help);
+        if (key->type == ValueType::kIntegerList || key->type == ValueType::kRealList || key->type == ValueType::kStringList) {
+          option->allow_extra_args(true);
+        } else {
+          option->expected(1);
+        }
+        if (!key->choices.empty()) {
+          std::string choices;
+          for (auto choice : key->choices) choices += (choices.empty() ? "" : "|") + std::string(choice);
+          option->type_name(choices);
+        }
+        options_[key] = option;
+      }
+      if (key->type == ValueType::kBool) {
+        bool_keys_.push_back(key);
+      }
+    }
+    command_ = &command;
+  }
+
+  void apply(CaseConfig& config) const {
+    for (const auto& [key, option] : options_) {
+      if (option->count() == 0) continue;
+      config.set(*key, parse_scalar_text(*key, values_.at(key), "command line"), true);
+    }
+    for (const KeyDescriptor* key : bool_keys_) {
+      const std::string flag = key->cli_flag();
+      if (command_->count(flag) + command_->count("--no-" + flag.substr(2)) == 0) continue;
+      config.set(*key, booleans_.at(key), true);
+    }
+  }
+
+ private:
+  CLI::App* command_ = nullptr;
+  std::map<const KeyDescriptor*, std::vector<std::string>> values_;
+  std::map<const KeyDescriptor*, CLI::Option*> options_;
+  std::map<const KeyDescriptor*, bool> booleans_;
+  std::vector<const KeyDescriptor*> bool_keys_;
+};
+
+void write_report_file(const std::optional<std::string>& path, const nlohmann::json& report) {
+  if (!path) return;
+  write_file_atomically(*path, [&](const std::filesystem::path& temporary) {
+    std::ofstream stream(temporary, std::ios::binary);
+    stream << report.dump(2) << "\n";
+    if (!stream) throw Error(*path + ": could not write the report");
+  });
+}
+
+void print_surface_summary(const std::string& what, const nlohmann::json& checks) {
+  std::cout << what << ": " << checks["vertices"] << " vertices, " << checks["triangles"] << " triangles, "
+            << (checks["closed"].get<bool>() ? "closed" : "open") << ", "
+            << (checks["manifold"].get<bool>() ? "manifold" : "NON-MANIFOLD") << ", "
+            << (checks["outward"].get<bool>() ? "outward" : "not outward") << ", Euler " << checks["euler_characteristic"]
+            << ", " << checks["components"] << " component(s), min quality " << checks["quality"]["min_quality"] << "\n";
+}
+
+int run_command(const std::optional<std::string>& config_path, const std::optional<std::string>& output_directory,
+                const Logger& logger) {
+  Config config = config_path ? load_config(*config_path) : demo_config(output_directory.value_or("anatomesh_output"));
+  if (config_path && output_directory) {
+    for (CaseConfig& one : config.cases) one.set(*find_key("", "output_directory"), *output_directory, true);
+  }
+  const BatchResult batch = run_batch(config, logger);
+  for (const CaseResult& result : batch.cases) {
+    if (result.success) {
+      std::cout << "ok      " << result.name << " -> " << result.output_directory.string() << "\n";
+      for (const auto& stage : result.report["stages"]) {
+        if (stage.contains("checks")) print_surface_summary("  " + stage["stage"].get<std::string>(), stage["checks"]);
+        if (stage.contains("volume")) {
+          const auto& quality = stage["volume"]["quality"];
+          std::cout << "  volume: " << quality["tetrahedra"] << " tetrahedra, " << quality["points"] << " points, dihedral "
+                    << quality["min_dihedral_deg"] << "-" << quality["max_dihedral_deg"] << " deg, max radius-edge "
+                    << quality["max_radius_edge_ratio"] << "\n";
+        }
+      }
+    } else {
+      std::cout << "FAILED  " << result.name << ": " << result.error << "\n";
+    }
+  }
+  std::cout << batch.cases.size() - batch.failure_count() << " of " << batch.cases.size() << " case(s) succeeded\n";
+  return batch.failure_count() == 0 ? 0 : 1;
+}
+
+int info_command(const std::string& path) {
+  const std::filesystem::path file(path);
+  if (!std::filesystem::exists(file)) throw Error(path + ": not found");
+  nlohmann::json info;
+  std::string error_as_surface;
+  try {
+    const SurfaceMesh mesh = read_surface(file);
+    const auto box = mesh.bounding_box();
+    info = {{"file", path}, {"kind", "surface"}, {"checks", surface_checks_json(mesh)},
+            {"bounding_box_mm", {{box[0].x, box[0].y, box[0].z}, {box[1].x, box[1].y, box[1].z}}},
+            {"unreferenced_vertices_dropped", mesh.dropped_vertex_count()}};
+  } catch (const Error& error) {
+    error_as_surface = error.what();
+  }
+  if (info.is_null()) {
+    try {
+      const TetMesh volume = read_volume(file);
+      info = {{"file", path}, {"kind", "volume"}, {"quality", to_json(measure_tet_quality(volume))}, {"valid", volume.validate().empty()}};
+    } catch (const Error&) {
+    }
+  }
+  if (info.is_null()) {
+    try {
+      const Image image = read_image(file);
+      float low = image.values.empty() ? 0.0f : image.values[0];
+      float high = low;
+      for (float value : image.values) {
+        low = std::min(low, value);
+        high = std::max(high, value);
+      }
+      const Vector3 far = image.index_to_physical({double(image.size[0] - 1), double(image.size[1] - 1), double(image.size[2] - 1)});
+      info = {{"file", path}, {"kind", "image"}, {"size", image.size},
+              {"spacing_mm", {image.spacing.x, image.spacing.y, image.spacing.z}},
+              {"origin_mm", {image.origin.x, image.origin.y, image.origin.z}}, {"direction", image.direction},
+              {"far_corner_mm", {far.x, far.y, far.z}}, {"value_range", {low, high}}};
+    } catch (const Error& error) {
+      throw Error(path + ": not a readable surface, volume mesh or image (" + error_as_surface + "; " + error.what() + ")");
+    }
+  }
+  std::cout << info.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"anatomesh: medical scan data to simulation-ready surface and volume meshes (Frey 2004)", "anatomesh"};
+  app.require_subcommand(1);
+  bool verbose = false;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbose, "Log every step");
+  app.add_flag("-q,--quiet", quiet, "Log warnings only");
+
+  // run
+  auto* run = app.add_subcommand("run", "Run a YAML config (one case or a batch); with no CONFIG, the built-in phantom demo end to end");
+  std::optional<std::string> run_config;
+  std::optional<std::string> run_output;
+  run->add_option("CONFIG", run_config, "YAML config file")->check(CLI::ExistingFile);
+  run->add_option("--output-directory", run_output, "Overrides output_directory for every case");
+
+  // validate
+  auto* validate = app.add_subcommand("validate", "Check a config and print the effective configuration of each case");
+  std::string validate_config;
+  validate->add_option("CONFIG", validate_config, "YAML config file")->required();
+
+  // phantom
+  auto* phantom = app.add_subcommand("phantom", "Write a synthetic label map of known analytic geometry");
+  std::string phantom_name;
+  std::string phantom_output;
+  phantom->add_option("NAME", phantom_name, "sphere | torus | bifurcation_aneurysm | nested_spheres")->required();
+  phantom->add_option("-o,--output", phantom_output, "Output image (.nii.gz, .nii, .mha, .mhd, .nrrd, .vtk)")->required();
+  SectionFlags phantom_flags(*phantom, "phantom", {"shape"});
+
+  // surface
+  auto* surface = app.add_subcommand("surface", "Extract a closed, outward surface from a label map or grey image");
+  std::string surface_input;
+  std::string surface_output;
+  std::optional<std::string> surface_report;
+  surface->add_option("IMAGE", surface_input, "Input image or DICOM folder")->required();
+  surface->add_option("-o,--output", surface_output, "Output surface (.vtp, .stl, .obj, .ply, .off, .vtk, .mesh)")->required();
+  surface->add_option("--report", surface_report, "Also write the stage report as JSON");
+  SectionFlags surface_flags(*surface, "surface");
+
+  // smooth
+  auto* smooth = app.add_subcommand("smooth", "Taubin lambda|mu smoothing of a surface (non-shrinking)");
+  std::string smooth_input;
+  std::string smooth_output;
+  std::optional<std::string> smooth_report;
+  smooth->add_option("IN", smooth_input, "Input surface")->required();
+  smooth->add_option("-o,--output", smooth_output, "Output surface")->required();
+  smooth->add_option("--report", smooth_report, "Also write the stage report as JSON");
+  SectionFlags smooth_flags(*smooth, "smooth");
+
+  // simplify
+  auto* simplify_command = app.add_subcommand("simplify", "Geometric mesh: fewest triangles within a two-sided Hausdorff distance");
+  std::string simplify_input;
+  std::string simplify_output;
+  std::optional<std::string> simplify_report;
+  simplify_command->add_option("IN", simplify_input, "Input surface")->required();
+  simplify_command->add_option("-o,--output", simplify_output, "Output surface")->required();
+  simplify_command->add_option("--report", simplify_report, "Also write the stage report as JSON");
+  SectionFlags simplify_flags(*simplify_command, "simplify");
+
+  // volume
+  auto* volume = app.add_subcommand("volume", "Fill a closed surface with tetrahedra (TetGen, surface kept)");
+  std::string volume_input;
+  std::string volume_output;
+  std::optional<std::string> volume_report;
+  volume->add_option("IN", volume_input, "Input closed surface")->required();
+  volume->add_option("-o,--output", volume_output, "Output volume mesh (.vtu, .msh, .mesh)")->required();
+  volume->add_option("--report", volume_report, "Also write the stage report as JSON");
+  SectionFlags volume_flags(*volume, "volume");
+
+  // info
+  auto* info = app.add_subcommand("info", "Counts, bounding box and checks of a mesh, or the geometry of an image");
+  std::string info_file;
+  info->add_option("FILE", info_file, "Surface, volume mesh or image")->required();
+
+  auto* docs = app.add_subcommand("config-docs", "Print the table of every config key as Markdown (docs/config.md)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error) == 0 ? 0 : 2;
+  }
+
+  ConsoleLogger logger(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
+  try {
+    if (*run) return run_command(run_config, run_output, logger);
+    if (*validate) {
+      const Config config = load_config(validate_config);
+      for (const CaseConfig& one : config.cases) {
+        std::cout << "# case " << one.get_string("name") << "\n" << one.to_yaml() << "\n";
+      }
+      std::cout << validate_config << ": valid, " << config.cases.size() << " case(s)\n";
+      return 0;
+    }
+    if (*docs) {
+      std::cout << configuration_markdown();
+      return 0;
+    }
+    if (*info) return info_command(info_file);
+
+    CaseConfig config = default_case();
+    config.config_directory = std::filesystem::current_path();
+    if (*phantom) {
+      if (!parse_phantom_shape(phantom_name)) {
+        throw Error("phantom: unknown shape '" + phantom_name + "'; choose sphere, torus, bifurcation_aneurysm or nested_spheres");
+      }
+      config.set(*find_key("phantom", "shape"), phantom_name, true);
+      phantom_flags.apply(config);
+      finalize_case(config, "command line");
+      const Image image = make_phantom(phantom_options(config));
+      write_image(image, phantom_output, "uint8");
+      std::cout << "wrote " << phantom_output << ": " << image.size[0] << "x" << image.size[1] << "x" << image.size[2] << " voxels\n";
+      return 0;
+    }
+    if (*surface || *smooth || *volume) {
+      config.set(*find_key("", "input"), *surface ? surface_input : (*smooth ? smooth_input : volume_input), true);
+    }
+    if (*surface) {
+      surface_flags.apply(config);
+      finalize_case(config, "command line");
+      const Image image = read_image(surface_input);
+      ExtractionReport extraction;
+      const ExtractionOptions options = extraction_options(config, image);
+      const SurfaceMesh mesh = extract_surface(image, options, &extraction, logger);
+      nlohmann::json report{{"extraction", to_json(extraction)}, {"checks", surface_checks_json(mesh)}};
+      const LabelBoundaryDistance distance = measure_label_boundary_distance(mesh, image, options);
+      report["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm},
+                                           {"bound_mm", 0.5 * image.voxel_diagonal()}, {"vertices_over_bound", distance.vertices_over_bound}};
+      write_surface(mesh, surface_output);
+      write_report_file(surface_report, report);
+      print_surface_summary(surface_output, report["checks"]);
+      return 0;
+    }
+    if (*smooth) {
+      smooth_flags.apply(config);
+      finalize_case(config, "command line");
+      SurfaceMesh mesh = read_surface(smooth_input);
+      const nlohmann::json report = run_smooth_stage(mesh, config, logger);
+      write_surface(mesh, smooth_output);
+      write_report_file(smooth_report, report);
+      const auto& smoothing = report["smoothing"];
+      std::cout << smooth_output << ": volume change " << smoothing["volume_change_percent"] << " %, max displacement "
+                << smoothing["max_displacement_mm"] << " mm, roughness " << smoothing["roughness_before_deg"] << " -> "
+                << smoothing["roughness_after_deg"] << " deg\n";
+      return 0;
+    }
+    if (*simplify_command) {
+      config.set(*find_key("", "input"), simplify_input, true);
+      simplify_flags.apply(config);
+      finalize_case(config, "command line");
+      SurfaceMesh mesh = read_surface(simplify_input);
+      nlohmann::json report;
+      try {
+        report = run_simplify_stage(mesh, simplify_options(config), logger);
+      } catch (const StageFailure& failure) {
+        write_report_file(simplify_report, failure.report);
+        throw;
+      }
+      write_surface(mesh, simplify_output);
+      write_report_file(simplify_report, report);
+      const auto& result = report["simplification"];
+      std::cout << "| np | ne | epsilon (mm) | npg | neg | measured Hausdorff (mm) | time (s) |\n|---|---|---|---|---|---|---|\n| "
+                << result["input_vertices"] << " | " << result["input_triangles"] << " | " << result["hausdorff_mm"] << " | "
+                << result["output_vertices"] << " | " << result["output_triangles"] << " | " << report["hausdorff"]["max_mm"]
+                << " | " << result["seconds"] << " |\n";
+      print_surface_summary(simplify_output, report["checks"]);
+      return 0;
+    }
+    if (*volume) {
+      volume_flags.apply(config);
+      finalize_case(config, "command line");
+      const SurfaceMesh mesh = read_surface(volume_input);
+      VolumeReport report;
+      const TetMesh tets = tetrahedralize_surface(mesh, volume_options(config), &report, logger);
+      write_volume(tets, volume_output);
+      write_report_file(volume_report, {{"volume", to_json(report)}});
+      std::cout << volume_output << ": " << report.quality.tetrahedron_count << " tetrahedra, " << report.quality.point_count
+                << " points, dihedral " << report.quality.min_dihedral_deg << "-" << report.quality.max_dihedral_deg
+                << " deg, max radius-edge " << report.quality.max_radius_edge_ratio << "\n";
+      return 0;
+    }
+  } catch (const std::exception& error) {
+    std::cerr << "anatomesh: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

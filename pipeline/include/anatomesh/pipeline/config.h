@@ -1,0 +1,60 @@
+// A run's configuration: one or more cases, each a full set of values for the keys of the table.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "anatomesh/pipeline/config_schema.h"
+
+namespace anatomesh::pipeline {
+
+// The values of one case, keyed by qualified name ("smooth.iterations"); every key of the
+// table is present after load (defaults filled in), or monostate when unset without default.
+class CaseConfig {
+ public:
+  const Value& value(std::string_view qualified_name) const;
+  bool is_set(std::string_view qualified_name) const;  // given explicitly (not a default)
+  void set(const KeyDescriptor& key, Value value, bool explicitly);
+
+  bool get_bool(std::string_view name) const;
+  std::int64_t get_integer(std::string_view name) const;
+  double get_real(std::string_view name) const;
+  const std::string& get_string(std::string_view name) const;
+  std::vector<std::int64_t> get_integer_list(std::string_view name) const;
+  std::vector<double> get_real_list(std::string_view name) const;
+  std::vector<std::string> get_string_list(std::string_view name) const;
+  bool has_value(std::string_view name) const;
+
+  // The effective configuration: every key with its value, nested by section.
+  nlohmann::json to_json() const;
+  std::string to_yaml() const;
+
+  std::filesystem::path config_directory;  // relative paths in the config are relative to this
+
+ private:
+  std::map<std::string, Value, std::less<>> values_;
+  std::map<std::string, bool, std::less<>> explicit_;
+};
+
+struct Config {
+  std::filesystem::path source;     // the YAML file, or empty for the built-in demo
+  std::vector<CaseConfig> cases;
+};
+
+// Reads and validates a YAML config. Unknown keys, wrong types, out-of-range values, a missing
+// input and conflicting keys are errors naming the file, line and key.
+Config load_config(const std::filesystem::path& path);
+Config parse_config_text(const std::string& text, const std::filesystem::path& source_name,
+                         const std::filesystem::path& config_directory);
+// The built-in demo: the bifurcation-with-aneurysm phantom, end to end.
+Config demo_config(const std::filesystem::path& output_directory);
+// Fills defaults and checks cross-key rules (input xor phantom, labels xor threshold, ...).
+void finalize_case(CaseConfig& config, const std::string& where);
+// A case with every key at its default (for one-shot subcommands to fill from flags).
+CaseConfig default_case();
+
+}  // namespace anatomesh::pipeline

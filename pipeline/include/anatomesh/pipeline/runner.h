@@ -1,0 +1,71 @@
+// The pipeline runner: a readable sequence of stage calls per case, a report per case, and a
+// batch that goes on past failing cases.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/image.h"
+#include "anatomesh/core/logger.h"
+#include "anatomesh/core/surface_mesh.h"
+#include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/phantoms/phantoms.h"
+#include "anatomesh/pipeline/config.h"
+#include "anatomesh/simplification/simplify.h"
+#include "anatomesh/smoothing/taubin_smoothing.h"
+#include "anatomesh/volume/tetrahedralize.h"
+
+namespace anatomesh::pipeline {
+
+struct CaseResult {
+  std::string name;
+  bool success = false;
+  std::string error;                       // the failure, when !success
+  std::filesystem::path output_directory;  // <output_directory>/<name>
+  std::vector<std::filesystem::path> outputs;
+  nlohmann::json report;                   // what report.json holds
+};
+
+struct BatchResult {
+  std::vector<CaseResult> cases;
+  std::size_t failure_count() const;
+};
+
+// Runs one case end to end and writes <output_directory>/<name>/report.json, also on failure.
+// Outputs are written only when every stage succeeded, each atomically.
+CaseResult run_case(const CaseConfig& config, const Logger& logger);
+BatchResult run_batch(const Config& config, const Logger& logger);
+
+// The image a case starts from: its input file or its phantom.
+Image load_case_image(const CaseConfig& config);
+// Resolves a path of the config against the config's folder.
+std::filesystem::path resolve_path(const CaseConfig& config, const std::string& path);
+
+// Each stage's options from the case's keys (the one place that maps keys to option fields).
+PhantomOptions phantom_options(const CaseConfig& config);
+// With neither surface.labels nor surface.threshold: every positive label present in `image`.
+ExtractionOptions extraction_options(const CaseConfig& config, const Image& image);
+SmoothingOptions smoothing_options(const CaseConfig& config);
+SimplifyOptions simplify_options(const CaseConfig& config);
+VolumeOptions volume_options(const CaseConfig& config);
+
+// A stage that broke its promise: the message, plus the measurements that show it.
+struct StageFailure : Error {
+  StageFailure(const std::string& message, nlohmann::json measured) : Error(message), report(std::move(measured)) {}
+  nlohmann::json report;
+};
+
+// The smooth and simplify stages with their independent checks, as the runner and the one-shot
+// subcommands both run them. The simplify stage throws StageFailure when a promise is broken.
+nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, const Logger& logger);
+nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger);
+
+// SHA-256 of a file (or of every file of a folder, in name order), lowercase hex.
+std::string sha256_file(const std::filesystem::path& path);
+std::string sha256_bytes(std::string_view bytes);
+
+}  // namespace anatomesh::pipeline

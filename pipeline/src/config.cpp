@@ -1,0 +1,293 @@
+// Reading a YAML config into validated cases, with errors that name the file, line and key.
+#include "anatomesh/pipeline/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "anatomesh/core/error.h"
+
+namespace anatomesh::pipeline {
+namespace {
+
+std::string location(const std::filesystem::path& source, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  std::string text = source.string();
+  if (mark.line >= 0) text += ":" + std::to_string(mark.line + 1);
+  return text;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+bool is_section(std::string_view name) {
+  for (const SectionDescriptor& section : configuration_sections()) {
+    if (!section.name.empty() && section.name == name) return true;
+  }
+  return false;
+}
+
+std::string unknown_key_message(std::string_view section, const std::string& name) {
+  std::string best;
+  std::size_t best_distance = 3;  // suggest only near misses
+  std::vector<std::string> candidates;
+  for (const KeyDescriptor* key : section_keys(section)) candidates.emplace_back(key->name);
+  if (section.empty()) {
+    for (const SectionDescriptor& s : configuration_sections()) {
+      if (!s.name.empty()) candidates.emplace_back(s.name);
+    }
+    candidates.emplace_back("cases");
+  }
+  for (const std::string& candidate : candidates) {
+    const std::size_t d = edit_distance(name, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  std::string message = "unknown key '" + (section.empty() ? name : std::string(section) + "." + name) + "'";
+  if (!best.empty()) message += "; did you mean '" + best + "'?";
+  return message;
+}
+
+std::vector<std::string> scalar_elements(const YAML::Node& node, const std::string& where, const std::string& key_name) {
+  std::vector<std::string> elements;
+  if (node.IsScalar()) {
+    elements.push_back(node.Scalar());
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& element : node) {
+      if (!element.IsScalar()) throw Error(where + ": " + key_name + ": list elements must be plain values");
+      elements.push_back(element.Scalar());
+    }
+  } else if (node.IsNull()) {
+    throw Error(where + ": " + key_name + ": has no value");
+  } else {
+    throw Error(where + ": " + key_name + ": expected a value or a list, got a map");
+  }
+  return elements;
+}
+
+void apply_map(CaseConfig& config, const YAML::Node& map, std::string_view section, const std::filesystem::path& source) {
+  for (const auto& entry : map) {
+    const YAML::Node& key_node = entry.first;
+    const YAML::Node& value_node = entry.second;
+    const std::string where = location(source, key_node);
+    if (!key_node.IsScalar()) throw Error(where + ": keys must be plain names");
+    const std::string name = key_node.Scalar();
+    if (section.empty() && name == "cases") continue;
+    if (section.empty() && is_section(name)) {
+      if (!value_node.IsMap()) throw Error(where + ": '" + name + "' must be a map of keys");
+      apply_map(config, value_node, name, source);
+      continue;
+    }
+    const KeyDescriptor* key = find_key(section, name);
+    if (!key) throw Error(where + ": " + unknown_key_message(section, name));
+    config.set(*key, parse_scalar_text(*key, scalar_elements(value_node, where, key->qualified_name()), where), true);
+  }
+}
+
+}  // namespace
+
+const Value& CaseConfig::value(std::string_view qualified_name) const {
+  const auto found = values_.find(qualified_name);
+  if (found == values_.end()) throw Error("internal: no configuration key " + std::string(qualified_name));
+  return found->second;
+}
+
+bool CaseConfig::is_set(std::string_view qualified_name) const {
+  const auto found = explicit_.find(qualified_name);
+  return found != explicit_.end() && found->second;
+}
+
+void CaseConfig::set(const KeyDescriptor& key, Value value, bool explicitly) {
+  const std::string name = key.qualified_name();
+  values_[name] = std::move(value);
+  explicit_[name] = explicitly;
+}
+
+bool CaseConfig::has_value(std::string_view name) const { return !std::holds_alternative<std::monostate>(value(name)); }
+bool CaseConfig::get_bool(std::string_view name) const { return std::get<bool>(value(name)); }
+std::int64_t CaseConfig::get_integer(std::string_view name) const { return std::get<std::int64_t>(value(name)); }
+double CaseConfig::get_real(std::string_view name) const { return std::get<double>(value(name)); }
+const std::string& CaseConfig::get_string(std::string_view name) const { return std::get<std::string>(value(name)); }
+std::vector<std::int64_t> CaseConfig::get_integer_list(std::string_view name) const {
+  return has_value(name) ? std::get<std::vector<std::int64_t>>(value(name)) : std::vector<std::int64_t>{};
+}
+std::vector<double> CaseConfig::get_real_list(std::string_view name) const {
+  return has_value(name) ? std::get<std::vector<double>>(value(name)) : std::vector<double>{};
+}
+std::vector<std::string> CaseConfig::get_string_list(std::string_view name) const {
+  return has_value(name) ? std::get<std::vector<std::string>>(value(name)) : std::vector<std::string>{};
+}
+
+nlohmann::json CaseConfig::to_json() const {
+  nlohmann::json json = nlohmann::json::object();
+  for (const KeyDescriptor& key : configuration_keys()) {
+    const Value& v = value(key.qualified_name());
+    nlohmann::json item;
+    std::visit(
+        [&](const auto& x) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(x)>, std::monostate>) {
+            item = nullptr;
+          } else {
+            item = x;
+          }
+        },
+        v);
+    if (key.section.empty()) {
+      json[std::string(key.name)] = item;
+    } else {
+      json[std::string(key.section)][std::string(key.name)] = item;
+    }
+  }
+  return json;
+}
+
+std::string CaseConfig::to_yaml() const {
+  std::ostringstream text;
+  for (const SectionDescriptor& section : configuration_sections()) {
+    const bool nested = !section.name.empty();
+    if (nested) text << section.name << ":\n";
+    for (const KeyDescriptor* key : section_keys(section.name)) {
+      const Value& v = value(key->qualified_name());
+      if (std::holds_alternative<std::monostate>(v)) continue;
+      text << (nested ? "  " : "") << key->name << ": " << format_value(v) << "\n";
+    }
+  }
+  return text.str();
+}
+
+CaseConfig default_case() {
+  CaseConfig config;
+  for (const KeyDescriptor& key : configuration_keys()) config.set(key, key.default_value, false);
+  return config;
+}
+
+void finalize_case(CaseConfig& config, const std::string& where) {
+  const bool has_input = config.has_value("input");
+  const bool has_phantom = config.has_value("phantom.shape");
+  if (has_input == has_phantom) {
+    throw Error(where + ": give exactly one of 'input' (a file) and 'phantom.shape' (a synthetic label map)");
+  }
+  if (config.has_value("surface.labels") && config.has_value("surface.threshold")) {
+    throw Error(where + ": give either surface.labels (label map) or surface.threshold (grey image), not both");
+  }
+  if (config.is_set("surface.inside") && !config.has_value("surface.threshold")) {
+    throw Error(where + ": surface.inside applies only with surface.threshold");
+  }
+  if (!(config.get_real("smooth.mu") < -config.get_real("smooth.lambda"))) {
+    throw Error(where + ": smooth.mu (" + format_value(config.value("smooth.mu")) + ") must be below -smooth.lambda (" +
+                format_value(config.value("smooth.lambda")) + "), or the surface shrinks");
+  }
+  if (config.get_real_list("phantom.spacing").size() != 3) {
+    throw Error(where + ": phantom.spacing needs three values (i, j, k), got " + format_value(config.value("phantom.spacing")));
+  }
+  const auto stages = config.get_string_list("stages");
+  if (stages.empty()) throw Error(where + ": stages must list at least one stage");
+  if (config.is_set("simplify.hausdorff") && config.is_set("simplify.hausdorff_relative")) {
+    throw Error(where + ": give either simplify.hausdorff (mm) or simplify.hausdorff_relative (fraction of the "
+                "bounding-box diagonal), not both");
+  }
+  const std::vector<std::string> order{"surface", "smooth", "simplify", "volume"};
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const std::size_t position = static_cast<std::size_t>(std::find(order.begin(), order.end(), stages[i]) - order.begin());
+    if (i > 0 && position <= last) {
+      throw Error(where + ": stages must be in the order surface, smooth, simplify, volume, each at most once; got " +
+                  format_value(config.value("stages")));
+    }
+    last = position;
+  }
+  const std::string& name = config.get_string("name");
+  if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos || name == "." || name == "..") {
+    throw Error(where + ": name '" + name + "' must be a plain folder name");
+  }
+}
+
+Config parse_config_text(const std::string& text, const std::filesystem::path& source_name,
+                         const std::filesystem::path& config_directory) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw Error(source_name.string() + ":" + std::to_string(error.mark.line + 1) + ": invalid YAML: " + error.msg);
+  }
+  if (root.IsNull()) throw Error(source_name.string() + ": the config is empty");
+  if (!root.IsMap()) throw Error(location(source_name, root) + ": the config must be a map of keys");
+
+  Config config;
+  config.source = source_name;
+  CaseConfig defaults = default_case();
+  defaults.config_directory = config_directory;
+  try {
+    apply_map(defaults, root, "", source_name);
+  } catch (const YAML::Exception& error) {
+    throw Error(source_name.string() + ":" + std::to_string(error.mark.line + 1) + ": " + error.msg);
+  }
+  const YAML::Node cases = root["cases"];
+  if (!cases) {
+    finalize_case(defaults, source_name.string());
+    config.cases.push_back(std::move(defaults));
+    return config;
+  }
+  if (!cases.IsSequence() || cases.size() == 0) {
+    throw Error(location(source_name, cases) + ": 'cases' must be a non-empty list of maps");
+  }
+  std::set<std::string> names;
+  for (std::size_t index = 0; index < cases.size(); ++index) {
+    const YAML::Node node = cases[index];
+    const std::string where = location(source_name, node) + " (case " + std::to_string(index + 1) + ")";
+    if (!node.IsMap()) throw Error(where + ": each case must be a map of keys");
+    CaseConfig one = defaults;
+    if (!node["name"]) {
+      one.set(*find_key("", "name"), std::string("case_") + std::to_string(index + 1), false);
+    }
+    apply_map(one, node, "", source_name);
+    finalize_case(one, where);
+    if (!names.insert(one.get_string("name")).second) {
+      throw Error(where + ": case name '" + one.get_string("name") + "' is used twice; outputs would collide");
+    }
+    config.cases.push_back(std::move(one));
+  }
+  return config;
+}
+
+Config load_config(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw Error(path.string() + ": config file not found");
+  std::ifstream stream(path, std::ios::binary);
+  std::ostringstream text;
+  text << stream.rdbuf();
+  if (!stream && !stream.eof()) throw Error(path.string() + ": could not read the config file");
+  return parse_config_text(text.str(), path, std::filesystem::absolute(path).parent_path());
+}
+
+Config demo_config(const std::filesystem::path& output_directory) {
+  Config config;
+  CaseConfig demo = default_case();
+  demo.config_directory = std::filesystem::current_path();
+  demo.set(*find_key("", "name"), std::string("bifurcation_aneurysm_demo"), true);
+  demo.set(*find_key("phantom", "shape"), std::string("bifurcation_aneurysm"), true);
+  demo.set(*find_key("", "output_directory"), output_directory.string(), true);
+  demo.set(*find_key("output", "surface_files"), std::vector<std::string>{"surface.vtp", "surface.stl"}, true);
+  finalize_case(demo, "built-in demo");
+  config.cases.push_back(std::move(demo));
+  return config;
+}
+
+}  // namespace anatomesh::pipeline

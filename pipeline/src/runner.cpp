@@ -1,0 +1,369 @@
+// The runner: per case, read → surface → smooth → volume → write, with a report of every step.
+#include "anatomesh/pipeline/runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/timer.h"
+#include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/image_io/image_io.h"
+#include "anatomesh/mesh_io/atomic_file.h"
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/mesh_io/volume_io.h"
+#include "anatomesh/phantoms/phantoms.h"
+#include "anatomesh/pipeline/report.h"
+#include "anatomesh/smoothing/taubin_smoothing.h"
+#include "anatomesh/pipeline/label_boundary_distance.h"
+#include "anatomesh/volume/tetrahedralize.h"
+
+namespace anatomesh::pipeline {
+namespace {
+
+constexpr const char* kVersion = "0.1.0";
+
+std::string lowercase_extension(const std::filesystem::path& path) {
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (name.size() > 7 && name.ends_with(".nii.gz")) return ".nii.gz";
+  const auto dot = name.rfind('.');
+  return dot == std::string::npos ? std::string() : name.substr(dot);
+}
+
+bool is_image_path(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path)) return true;  // a DICOM series folder
+  const std::string extension = lowercase_extension(path);
+  for (const char* image_extension : {".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".dcm"}) {
+    if (extension == image_extension) return true;
+  }
+  return false;
+}
+
+// Extraction promises a closed, manifold, outward surface; a broken promise fails the case.
+void require_closed_outward(const nlohmann::json& checks, const std::string& stage) {
+  std::string broken;
+  if (!checks["closed"].get<bool>()) broken += " not closed (" + std::to_string(checks["boundary_edges"].get<std::size_t>()) + " open edges);";
+  if (!checks["manifold"].get<bool>()) broken += " not manifold;";
+  if (!checks["outward"].get<bool>()) broken += " not outward-oriented;";
+  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
+    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
+  }
+  if (!broken.empty()) throw Error(stage + ": the surface fails its checks:" + broken);
+}
+
+void write_json_atomically(const nlohmann::json& json, const std::filesystem::path& path) {
+  write_file_atomically(path, [&](const std::filesystem::path& temporary) {
+    std::ofstream stream(temporary, std::ios::binary);
+    stream << json.dump(2) << "\n";
+    stream.close();
+    if (!stream) throw Error(path.string() + ": could not write the report");
+  });
+}
+
+}  // namespace
+
+PhantomOptions phantom_options(const CaseConfig& config) {
+  PhantomOptions options;
+  options.shape = *parse_phantom_shape(config.get_string("phantom.shape"));
+  options.size_mm = config.get_real("phantom.size");
+  const auto spacing = config.get_real_list("phantom.spacing");
+  options.spacing = {spacing[0], spacing[1], spacing[2]};
+  options.rotation_deg = config.get_real("phantom.rotation_deg");
+  options.flip_k = config.get_bool("phantom.flip_k");
+  options.noise = config.get_real("phantom.noise");
+  options.seed = static_cast<std::uint32_t>(config.get_integer("phantom.seed"));
+  return options;
+}
+
+static nlohmann::json image_json(const Image& image) {
+  return {{"size", image.size},
+          {"spacing_mm", {image.spacing.x, image.spacing.y, image.spacing.z}},
+          {"origin_mm", {image.origin.x, image.origin.y, image.origin.z}},
+          {"direction", image.direction}};
+}
+
+ExtractionOptions extraction_options(const CaseConfig& config, const Image& image) {
+  ExtractionOptions options;
+  if (!config.has_value("surface.labels") && !config.has_value("surface.threshold")) {
+    // Neither given: every label of the map other than background 0.
+    std::vector<bool> seen;
+    for (float value : image.values) {
+      const long label = std::lround(value);
+      if (label <= 0 || label > 65535) continue;
+      if (static_cast<std::size_t>(label) >= seen.size()) seen.resize(static_cast<std::size_t>(label) + 1, false);
+      seen[static_cast<std::size_t>(label)] = true;
+    }
+    for (std::size_t label = 1; label < seen.size(); ++label) {
+      if (seen[label]) options.labels.push_back(static_cast<std::int32_t>(label));
+    }
+  }
+  for (std::int64_t label : config.get_integer_list("surface.labels")) options.labels.push_back(static_cast<std::int32_t>(label));
+  if (config.has_value("surface.threshold")) {
+    options.threshold = config.get_real("surface.threshold");
+    options.inside = config.get_string("surface.inside") == "below" ? InsideSide::kBelow : InsideSide::kAbove;
+  }
+  options.largest_component = config.get_bool("surface.largest_component");
+  return options;
+}
+
+SmoothingOptions smoothing_options(const CaseConfig& config) {
+  SmoothingOptions options;
+  options.iterations = static_cast<int>(config.get_integer("smooth.iterations"));
+  options.lambda = config.get_real("smooth.lambda");
+  options.mu = config.get_real("smooth.mu");
+  options.weighting = config.get_string("smooth.weighting") == "inverse_distance" ? SmoothingWeighting::kInverseDistance
+                                                                                   : SmoothingWeighting::kUniform;
+  options.keep_boundaries = config.get_bool("smooth.keep_boundaries");
+  options.keep_label_interfaces = config.get_bool("smooth.keep_label_interfaces");
+  return options;
+}
+
+SimplifyOptions simplify_options(const CaseConfig& config) {
+  SimplifyOptions options;
+  if (config.has_value("simplify.hausdorff")) {
+    options.hausdorff = config.get_real("simplify.hausdorff");
+  } else {
+    options.hausdorff_relative = config.get_real("simplify.hausdorff_relative");
+  }
+  options.normal_angle_deg = config.get_real("simplify.normal_angle_deg");
+  options.ridge_angle_deg = config.get_real("simplify.ridge_angle_deg");
+  options.min_quality = config.get_real("simplify.min_quality");
+  options.passes = static_cast<int>(config.get_integer("simplify.passes"));
+  return options;
+}
+
+nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, const Logger& logger) {
+  nlohmann::json json;
+  if (config.get_bool("smooth.preserve_ridges")) {
+    json["features"] = to_json(detect_features(surface, {.ridge_angle_deg = config.get_real("smooth.ridge_angle_deg")}));
+  }
+  json["smoothing"] = to_json(smooth_taubin(surface, smoothing_options(config), logger));
+  json["checks"] = surface_checks_json(surface);
+  return json;
+}
+
+nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger) {
+  const SurfaceMesh input = surface;
+  const SurfaceCheckReport input_checks = check_surface(input);
+  nlohmann::json json;
+  const SimplifyReport report = simplify(surface, options, logger);
+  json["simplification"] = to_json(report);
+  json["checks"] = surface_checks_json(surface);
+  // The promise, measured independently: two-sided Hausdorff by dense sampling.
+  const HausdorffReport distance = measure_hausdorff(surface, input, {.tolerance_mm = report.hausdorff_mm});
+  json["hausdorff"] = to_json(distance);
+  json["hausdorff"]["bound_mm"] = report.hausdorff_mm;
+  std::string broken;
+  // Sampling finds the supremum only up to the sample spacing; 2% slack is allowed for it.
+  if (distance.max_mm > 1.02 * report.hausdorff_mm) {
+    broken += " measured Hausdorff distance " + std::to_string(distance.max_mm) + " mm exceeds the bound " +
+              std::to_string(report.hausdorff_mm) + " mm;";
+  }
+  const auto& checks = json["checks"];
+  if (checks["euler_characteristic"].get<long>() != input_checks.euler_characteristic ||
+      checks["components"].get<std::size_t>() != input_checks.component_count) {
+    broken += " topology changed (Euler " + std::to_string(input_checks.euler_characteristic) + " -> " +
+              std::to_string(checks["euler_characteristic"].get<long>()) + ", components " +
+              std::to_string(input_checks.component_count) + " -> " + std::to_string(checks["components"].get<std::size_t>()) + ");";
+  }
+  if (input_checks.manifold && !checks["manifold"].get<bool>()) broken += " the result is not manifold;";
+  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
+    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
+  }
+  json["promises_kept"] = broken.empty();
+  if (!broken.empty()) throw StageFailure("simplify: the geometric mesh breaks its promises:" + broken, json);
+  return json;
+}
+
+VolumeOptions volume_options(const CaseConfig& config) {
+  VolumeOptions options;
+  options.quality = config.get_real("volume.quality");
+  options.min_dihedral_deg = config.get_real("volume.min_dihedral_deg");
+  options.max_volume_mm3 = config.get_real("volume.max_volume");
+  options.timeout_seconds = config.get_real("volume.timeout_seconds");
+  options.preflight = config.get_bool("volume.preflight");
+  return options;
+}
+
+std::size_t BatchResult::failure_count() const {
+  return static_cast<std::size_t>(std::count_if(cases.begin(), cases.end(), [](const CaseResult& c) { return !c.success; }));
+}
+
+std::filesystem::path resolve_path(const CaseConfig& config, const std::string& path) {
+  const std::filesystem::path given(path);
+  if (given.is_absolute() || config.config_directory.empty()) return given;
+  return config.config_directory / given;
+}
+
+Image load_case_image(const CaseConfig& config) {
+  if (config.has_value("phantom.shape")) return make_phantom(phantom_options(config));
+  return read_image(resolve_path(config, config.get_string("input")));
+}
+
+CaseResult run_case(const CaseConfig& config, const Logger& logger) {
+  CaseResult result;
+  result.name = config.get_string("name");
+  result.output_directory = resolve_path(config, config.get_string("output_directory")) / result.name;
+  nlohmann::json& report = result.report;
+  report["anatomesh_version"] = kVersion;
+  report["case"] = result.name;
+  report["config"] = config.to_json();
+  report["stages"] = nlohmann::json::array();
+  const Stopwatch total;
+  try {
+    // ----- read ---------------------------------------------------------------------------
+    const Stopwatch read_time;
+    Image image;
+    bool have_image = false;
+    SurfaceMesh surface;
+    bool have_surface = false;
+    nlohmann::json read_stage{{"stage", "read"}};
+    if (config.has_value("phantom.shape")) {
+      image = load_case_image(config);
+      have_image = true;
+      report["inputs"] = {{{"phantom", config.get_string("phantom.shape")}}};
+      read_stage["image"] = image_json(image);
+    } else {
+      const std::filesystem::path input = resolve_path(config, config.get_string("input"));
+      if (!std::filesystem::exists(input)) throw Error(input.string() + ": input not found (key 'input')");
+      report["inputs"] = {{{"path", input.string()}, {"sha256", sha256_file(input)}}};
+      const std::string kind = config.get_string("input_kind");
+      bool as_image = kind == "image" || (kind == "auto" && is_image_path(input));
+      if (kind == "auto" && lowercase_extension(input) == ".vtk") {
+        // Legacy VTK holds images or polydata: try the image reader first.
+        try {
+          image = read_image(input);
+          as_image = true;
+        } catch (const Error&) {
+          as_image = false;
+        }
+        have_image = as_image;
+      }
+      if (as_image && !have_image) {
+        image = read_image(input);
+        have_image = true;
+      }
+      if (have_image) {
+        read_stage["image"] = image_json(image);
+      } else {
+        surface = read_surface(input);
+        have_surface = true;
+        read_stage["surface"] = {{"vertices", surface.vertex_count()}, {"triangles", surface.triangle_count()}};
+      }
+    }
+    read_stage["seconds"] = read_time.seconds();
+    report["stages"].push_back(read_stage);
+    logger.info(result.name + ": input read");
+
+    // ----- stages ---------------------------------------------------------------------------
+    std::vector<std::string> stages = config.get_string_list("stages");
+    if (have_surface && !config.is_set("stages")) std::erase(stages, "surface");
+    TetMesh volume;
+    bool have_volume = false;
+    for (const std::string& stage : stages) {
+      const Stopwatch stage_time;
+      nlohmann::json stage_json{{"stage", stage}};
+      if (stage == "surface") {
+        if (!have_image) throw Error("stage 'surface' needs an image input, but " + config.get_string("input") + " is a surface mesh");
+        ExtractionReport extraction;
+        surface = extract_surface(image, extraction_options(config, image), &extraction, logger);
+        have_surface = true;
+        stage_json["extraction"] = to_json(extraction);
+        stage_json["checks"] = surface_checks_json(surface);
+        const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, extraction_options(config, image));
+        stage_json["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm},
+                                                 {"mean_mm", distance.mean_distance_mm},
+                                                 {"bound_mm", 0.5 * image.voxel_diagonal()},
+                                                 {"vertices_over_bound", distance.vertices_over_bound}};
+        require_closed_outward(stage_json["checks"], "surface");
+        if (distance.vertices_over_bound > 0) {
+          throw Error("surface: " + std::to_string(distance.vertices_over_bound) +
+                      " vertices lie farther than half a voxel diagonal from the label boundary (max " +
+                      std::to_string(distance.max_distance_mm) + " mm)");
+        }
+      } else if (stage == "smooth") {
+        if (!have_surface) throw Error("stage 'smooth' needs a surface");
+        stage_json.update(run_smooth_stage(surface, config, logger));
+        if (have_image) {
+          const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, extraction_options(config, image));
+          stage_json["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm}};
+        }
+      } else if (stage == "simplify") {
+        if (!have_surface) throw Error("stage 'simplify' needs a surface");
+        try {
+          stage_json.update(run_simplify_stage(surface, simplify_options(config), logger));
+        } catch (const StageFailure& failure) {
+          stage_json.update(failure.report);
+          report["stages"].push_back(stage_json);
+          throw;
+        }
+      } else if (stage == "volume") {
+        if (!have_surface) throw Error("stage 'volume' needs a surface");
+        VolumeReport volume_report;
+        volume = tetrahedralize_surface(surface, volume_options(config), &volume_report, logger);
+        have_volume = true;
+        stage_json["volume"] = to_json(volume_report);
+        const std::string boundary = compare_volume_boundary(volume, surface);
+        stage_json["boundary_matches_surface"] = boundary.empty();
+        if (!boundary.empty()) throw Error("volume: the tetrahedral boundary differs from the surface: " + boundary);
+        const std::string invalid = volume.validate();
+        if (!invalid.empty()) throw Error("volume: invalid tetrahedral mesh: " + invalid);
+      }
+      stage_json["seconds"] = stage_time.seconds();
+      report["stages"].push_back(stage_json);
+      logger.info(result.name + ": " + stage + " done in " + std::to_string(stage_time.seconds()) + " s");
+    }
+
+    // ----- write: only when every stage succeeded, each file atomically --------------------
+    std::filesystem::create_directories(result.output_directory);
+    if (have_surface) {
+      for (const std::string& file : config.get_string_list("output.surface_files")) {
+        write_surface(surface, result.output_directory / file);
+        result.outputs.push_back(result.output_directory / file);
+      }
+    }
+    if (have_volume) {
+      for (const std::string& file : config.get_string_list("output.volume_files")) {
+        write_volume(volume, result.output_directory / file);
+        result.outputs.push_back(result.output_directory / file);
+      }
+    }
+    result.success = true;
+  } catch (const std::exception& error) {
+    result.success = false;
+    result.error = error.what();
+    for (const auto& written : result.outputs) {
+      std::error_code ignored;
+      std::filesystem::remove(written, ignored);  // no half set of outputs from a failed case
+    }
+    result.outputs.clear();
+  }
+  report["success"] = result.success;
+  if (!result.success) report["error"] = result.error;
+  nlohmann::json outputs = nlohmann::json::array();
+  for (const auto& path : result.outputs) outputs.push_back(path.string());
+  report["outputs"] = outputs;
+  report["total_seconds"] = total.seconds();
+  try {
+    std::filesystem::create_directories(result.output_directory);
+    write_json_atomically(report, result.output_directory / "report.json");
+  } catch (const std::exception& error) {
+    if (result.success) {
+      result.success = false;
+      result.error = std::string("could not write report.json: ") + error.what();
+    }
+  }
+  return result;
+}
+
+BatchResult run_batch(const Config& config, const Logger& logger) {
+  BatchResult batch;
+  for (const CaseConfig& one : config.cases) {
+    batch.cases.push_back(run_case(one, logger));
+    if (!batch.cases.back().success) logger.warning(one.get_string("name") + " failed: " + batch.cases.back().error);
+  }
+  return batch;
+}
+
+}  // namespace anatomesh::pipeline

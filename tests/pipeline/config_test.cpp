@@ -1,0 +1,129 @@
+// Tests of config parsing: defaults, batches, and errors that name the file, line and key.
+#include <gtest/gtest.h>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/pipeline/config.h"
+#include "anatomesh/pipeline/runner.h"
+#include "test_support.h"
+
+namespace anatomesh::pipeline {
+namespace {
+
+Config parse(const std::string& text) { return parse_config_text(text, "case.yaml", "/data"); }
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(Config, DefaultsFillEveryKey) {
+  const Config config = parse("input: scan.nii.gz\n");
+  ASSERT_EQ(config.cases.size(), 1u);
+  const CaseConfig& one = config.cases[0];
+  EXPECT_EQ(one.get_string("input"), "scan.nii.gz");
+  EXPECT_EQ(one.get_integer("smooth.iterations"), 50);
+  EXPECT_DOUBLE_EQ(one.get_real("smooth.lambda"), 0.33);
+  EXPECT_DOUBLE_EQ(one.get_real("smooth.mu"), -0.34);
+  EXPECT_FALSE(one.is_set("smooth.iterations"));
+  EXPECT_TRUE(one.is_set("input"));
+  EXPECT_EQ(resolve_path(one, "scan.nii.gz"), std::filesystem::path("/data/scan.nii.gz"));
+  EXPECT_EQ(one.to_json()["smooth"]["iterations"], 50);
+}
+
+TEST(Config, SectionsAndListsParse) {
+  const Config config = parse(
+      "input: a.nii\n"
+      "surface:\n  labels: [1, 3]\n  largest_component: true\n"
+      "smooth: {iterations: 12, weighting: inverse_distance}\n"
+      "volume:\n  max_volume: 2.5\n"
+      "output:\n  volume_files: [v.vtu]\n");
+  const CaseConfig& one = config.cases[0];
+  EXPECT_EQ(one.get_integer_list("surface.labels"), (std::vector<std::int64_t>{1, 3}));
+  EXPECT_TRUE(one.get_bool("surface.largest_component"));
+  EXPECT_EQ(one.get_integer("smooth.iterations"), 12);
+  EXPECT_EQ(one.get_string("smooth.weighting"), "inverse_distance");
+  EXPECT_DOUBLE_EQ(one.get_real("volume.max_volume"), 2.5);
+  EXPECT_EQ(one.get_string_list("output.volume_files"), (std::vector<std::string>{"v.vtu"}));
+}
+
+TEST(Config, UnknownKeyNamesFileLineAndSuggests) {
+  const std::string message = error_of("input: a.nii\nsmooth:\n  iteratons: 3\n");
+  EXPECT_NE(message.find("case.yaml:3"), std::string::npos) << message;
+  EXPECT_NE(message.find("smooth.iteratons"), std::string::npos) << message;
+  EXPECT_NE(message.find("did you mean 'iterations'"), std::string::npos) << message;
+}
+
+TEST(Config, WrongTypeAndRange) {
+  std::string message = error_of("input: a.nii\nsmooth:\n  iterations: many\n");
+  EXPECT_NE(message.find("case.yaml:3"), std::string::npos) << message;
+  EXPECT_NE(message.find("expected an integer"), std::string::npos) << message;
+  message = error_of("input: a.nii\nsmooth:\n  lambda: 1.5\n");
+  EXPECT_NE(message.find("out of range"), std::string::npos) << message;
+  message = error_of("input: a.nii\nsmooth:\n  weighting: cotangent\n");
+  EXPECT_NE(message.find("uniform, inverse_distance"), std::string::npos) << message;
+  message = error_of("input: a.nii\nvolume: 3\n");
+  EXPECT_NE(message.find("must be a map"), std::string::npos) << message;
+  message = error_of("input: [a, b]\n");
+  EXPECT_NE(message.find("expected one path"), std::string::npos) << message;
+}
+
+TEST(Config, CrossKeyRules) {
+  EXPECT_NE(error_of("smooth: {iterations: 3}\n").find("exactly one of 'input'"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nphantom: {shape: sphere}\n").find("exactly one of"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nsurface: {labels: [1], threshold: 3}\n").find("not both"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nsmooth: {lambda: 0.5, mu: -0.4}\n").find("shrinks"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nstages: [volume, surface]\n").find("order"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nstages: [mesh]\n").find("not one of"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nsmooth: {iterations: 3\n").find("invalid YAML"), std::string::npos);
+  EXPECT_NE(error_of("").find("empty"), std::string::npos);
+}
+
+TEST(Config, BatchAppliesTopLevelDefaultsAndChecksNames) {
+  const Config config = parse(
+      "smooth: {iterations: 7}\n"
+      "cases:\n"
+      "  - {name: a, input: a.nii}\n"
+      "  - name: b\n    input: b.nii\n    smooth: {iterations: 9}\n"
+      "  - input: c.nii\n");
+  ASSERT_EQ(config.cases.size(), 3u);
+  EXPECT_EQ(config.cases[0].get_integer("smooth.iterations"), 7);
+  EXPECT_EQ(config.cases[1].get_integer("smooth.iterations"), 9);
+  EXPECT_EQ(config.cases[2].get_string("name"), "case_3");
+  const std::string duplicate = error_of("cases:\n  - {name: a, input: a.nii}\n  - {name: a, input: b.nii}\n");
+  EXPECT_NE(duplicate.find("used twice"), std::string::npos) << duplicate;
+  const std::string in_case = error_of("cases:\n  - {name: a, input: a.nii}\n  - {name: b, smooth: {mu: 3}}\n");
+  EXPECT_NE(in_case.find("case.yaml:3"), std::string::npos) << in_case;
+}
+
+TEST(Config, MissingFile) {
+  EXPECT_THROW(load_config("/nonexistent/config.yaml"), Error);
+}
+
+TEST(Config, DocsPageMatchesTheTable) {
+  const std::string page = testing::read_text_file(std::filesystem::path(ANATOMESH_SOURCE_DIR) / "docs" / "config.md");
+  EXPECT_EQ(page, configuration_markdown()) << "regenerate with: anatomesh config-docs > docs/config.md";
+}
+
+TEST(Config, EveryExampleConfigValidates) {
+  const auto folder = std::filesystem::path(ANATOMESH_SOURCE_DIR) / "configs";
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_config(entry.path())) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(Sha256, KnownDigests) {
+  EXPECT_EQ(sha256_bytes("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_bytes(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256_bytes(std::string(1000, 'a')), "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3");
+}
+
+}  // namespace
+}  // namespace anatomesh::pipeline

@@ -1,0 +1,104 @@
+// End-to-end runs of the pipeline on phantoms: outputs, reports, batches with failing cases.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/mesh_io/volume_io.h"
+#include "anatomesh/pipeline/config.h"
+#include "anatomesh/pipeline/runner.h"
+#include "test_support.h"
+
+namespace anatomesh::pipeline {
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream stream(path);
+  return nlohmann::json::parse(stream);
+}
+
+TEST(Runner, SpherePhantomEndToEnd) {
+  testing::TemporaryDirectory folder;
+  const Config config = parse_config_text(
+      "name: sphere\nphantom: {shape: sphere, size: 20, spacing: [1, 1, 1]}\nsmooth: {iterations: 10}\n"
+      "output:\n  surface_files: [surface.vtp, surface.stl]\n  volume_files: [volume.vtu, volume.msh, volume.mesh]\n",
+      "inline.yaml", folder.path());
+  const CaseResult result = run_case(config.cases[0], null_logger());
+  ASSERT_TRUE(result.success) << result.error;
+  EXPECT_EQ(result.outputs.size(), 5u);
+  const nlohmann::json report = read_json(folder / "anatomesh_output/sphere/report.json");
+  EXPECT_TRUE(report["success"].get<bool>());
+  ASSERT_EQ(report["stages"].size(), 5u);  // read, surface, smooth, simplify, volume
+  const auto& surface = report["stages"][1];
+  EXPECT_EQ(surface["stage"], "surface");
+  EXPECT_TRUE(surface["checks"]["closed"].get<bool>());
+  EXPECT_TRUE(surface["checks"]["outward"].get<bool>());
+  EXPECT_EQ(surface["checks"]["euler_characteristic"], 2);
+  EXPECT_LE(surface["label_boundary_distance"]["max_mm"].get<double>(), surface["label_boundary_distance"]["bound_mm"].get<double>());
+  EXPECT_LT(std::abs(report["stages"][2]["smoothing"]["volume_change_percent"].get<double>()), 1.0);
+  const auto& simplify = report["stages"][3];
+  EXPECT_EQ(simplify["stage"], "simplify");
+  EXPECT_TRUE(simplify["promises_kept"].get<bool>());
+  EXPECT_LE(simplify["hausdorff"]["max_mm"].get<double>(), 1.02 * simplify["hausdorff"]["bound_mm"].get<double>());
+  EXPECT_LT(simplify["simplification"]["output_triangles"].get<int>(), simplify["simplification"]["input_triangles"].get<int>());
+  const auto& volume = report["stages"][4];
+  EXPECT_GT(volume["volume"]["quality"]["tetrahedra"].get<int>(), 100);
+  EXPECT_TRUE(volume["boundary_matches_surface"].get<bool>());
+  // The outputs are readable and agree with each other.
+  const SurfaceMesh written = read_surface(folder / "anatomesh_output/sphere/surface.vtp");
+  EXPECT_EQ(written.triangle_count(), simplify["simplification"]["output_triangles"].get<std::uint32_t>());
+  const TetMesh tets = read_volume(folder / "anatomesh_output/sphere/volume.msh");
+  EXPECT_EQ(tets.boundary_triangles.size(), written.triangle_count());
+  EXPECT_EQ(tets.validate(), "");
+  // A sphere of radius 7 mm: the tetrahedra fill about its volume.
+  double total = 0;
+  for (const auto& t : tets.tetrahedra) total += tetrahedron_signed_volume(tets.points[t[0]], tets.points[t[1]], tets.points[t[2]], tets.points[t[3]]);
+  EXPECT_NEAR(total, 4.0 / 3.0 * std::acos(-1.0) * 7.0 * 7.0 * 7.0, 0.1 * 1437.0);
+}
+
+TEST(Runner, BatchGoesOnPastAFailingCase) {
+  testing::TemporaryDirectory folder;
+  const Config config = parse_config_text(
+      "stages: [surface]\nphantom: {size: 16, spacing: [1, 1, 1]}\n"
+      "cases:\n"
+      "  - {name: good, phantom: {shape: sphere}}\n"
+      "  - {name: missing, input: does_not_exist.nii.gz, phantom: {}}\n"
+      "  - {name: also_good, phantom: {shape: torus}}\n",
+      "batch.yaml", folder.path());
+  const BatchResult batch = run_batch(config, null_logger());
+  ASSERT_EQ(batch.cases.size(), 3u);
+  EXPECT_EQ(batch.failure_count(), 1u);
+  EXPECT_TRUE(batch.cases[0].success) << batch.cases[0].error;
+  EXPECT_FALSE(batch.cases[1].success);
+  EXPECT_NE(batch.cases[1].error.find("does_not_exist.nii.gz"), std::string::npos) << batch.cases[1].error;
+  EXPECT_TRUE(batch.cases[2].success) << batch.cases[2].error;
+  // The failing case has a report saying why, and no mesh outputs.
+  const nlohmann::json report = read_json(folder / "anatomesh_output/missing/report.json");
+  EXPECT_FALSE(report["success"].get<bool>());
+  EXPECT_FALSE(std::filesystem::exists(folder / "anatomesh_output/missing/surface.vtp"));
+  // The torus keeps its genus.
+  const nlohmann::json torus = read_json(folder / "anatomesh_output/also_good/report.json");
+  EXPECT_EQ(torus["stages"][1]["checks"]["genus"], 1);
+}
+
+TEST(Runner, SurfaceStageOnAMeshInputFailsClearly) {
+  testing::TemporaryDirectory folder;
+  write_surface(testing::make_icosphere(2, 5.0), folder / "ball.stl");
+  const Config config = parse_config_text("input: ball.stl\nstages: [surface, smooth]\n", "x.yaml", folder.path());
+  const CaseResult result = run_case(config.cases[0], null_logger());
+  EXPECT_FALSE(result.success);
+  EXPECT_NE(result.error.find("needs an image"), std::string::npos) << result.error;
+}
+
+TEST(Runner, MeshInputSkipsExtractionByDefault) {
+  testing::TemporaryDirectory folder;
+  write_surface(testing::make_icosphere(3, 5.0), folder / "ball.stl");
+  const Config config = parse_config_text("input: ball.stl\nsmooth: {iterations: 5}\n", "x.yaml", folder.path());
+  const CaseResult result = run_case(config.cases[0], null_logger());
+  ASSERT_TRUE(result.success) << result.error;
+  EXPECT_TRUE(std::filesystem::exists(folder / "anatomesh_output/case/volume.vtu"));
+  EXPECT_FALSE(result.report["inputs"][0]["sha256"].get<std::string>().empty());
+}
+
+}  // namespace
+}  // namespace anatomesh::pipeline

@@ -1,0 +1,121 @@
+// Tests of the triangle and tetrahedron quality measures on shapes with known values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "anatomesh/verification/quality.h"
+#include "test_support.h"
+
+namespace anatomesh {
+namespace {
+
+SurfaceMesh single_triangle(const Vector3& a, const Vector3& b, const Vector3& c) {
+  return SurfaceMesh::from_triangles({a, b, c}, {{0, 1, 2}});
+}
+
+// A regular tetrahedron of edge sqrt(8), positively oriented.
+TetMesh regular_tetrahedron() {
+  TetMesh mesh;
+  mesh.points = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  mesh.tetrahedra = {{0, 1, 2, 3}};
+  if (tetrahedron_signed_volume(mesh.points[0], mesh.points[1], mesh.points[2], mesh.points[3]) < 0) {
+    std::swap(mesh.tetrahedra[0][2], mesh.tetrahedra[0][3]);
+  }
+  mesh.region_labels = {7};
+  mesh.boundary_triangles = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  mesh.boundary_labels = {1, 1, 2, 2};
+  return mesh;
+}
+
+TEST(TriangleQuality, EquilateralTriangleHasQualityOne) {
+  const auto report = measure_triangle_quality(single_triangle({0, 0, 0}, {2, 0, 0}, {1, std::sqrt(3.0), 0}));
+  EXPECT_NEAR(report.min_quality, 1.0, 1e-12);
+  EXPECT_NEAR(report.mean_quality, 1.0, 1e-12);
+  EXPECT_NEAR(report.min_angle_deg, 60.0, 1e-9);
+  EXPECT_NEAR(report.max_angle_deg, 60.0, 1e-9);
+  ASSERT_EQ(report.quality.counts.size(), 10u);
+  EXPECT_EQ(report.quality.counts.back(), 1u);  // q = 1 falls into the last bin
+}
+
+TEST(TriangleQuality, RightIsoscelesTriangle) {
+  const auto report = measure_triangle_quality(single_triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}));
+  // 4·sqrt(3)·(1/2) / (1 + 1 + 2) = sqrt(3)/2.
+  EXPECT_NEAR(report.min_quality, std::sqrt(3.0) / 2.0, 1e-12);
+  EXPECT_NEAR(report.min_angle_deg, 45.0, 1e-9);
+  EXPECT_NEAR(report.max_angle_deg, 90.0, 1e-9);
+  EXPECT_EQ(report.quality.counts[8], 1u);  // 0.866 in [0.8, 0.9)
+}
+
+TEST(TriangleQuality, IcosphereStatistics) {
+  const auto mesh = testing::make_icosphere(3);
+  const auto report = measure_triangle_quality(mesh);
+  EXPECT_GT(report.min_quality, 0.8);
+  EXPECT_LE(report.min_quality, report.mean_quality);
+  EXPECT_LT(report.mean_quality, 1.0);
+  EXPECT_LT(report.min_angle_deg, 60.0);
+  EXPECT_GT(report.max_angle_deg, 60.0);
+  const auto total = std::accumulate(report.quality.counts.begin(), report.quality.counts.end(), std::size_t{0});
+  EXPECT_EQ(total, mesh.triangle_count());
+}
+
+TEST(TetQuality, RegularTetrahedron) {
+  const auto report = measure_tet_quality(regular_tetrahedron());
+  const double dihedral = std::acos(1.0 / 3.0) * 180.0 / std::acos(-1.0);  // 70.5288°
+  EXPECT_EQ(report.tetrahedron_count, 1u);
+  EXPECT_EQ(report.point_count, 4u);
+  EXPECT_NEAR(report.min_dihedral_deg, dihedral, 1e-9);
+  EXPECT_NEAR(report.max_dihedral_deg, dihedral, 1e-9);
+  EXPECT_NEAR(report.mean_dihedral_deg, dihedral, 1e-9);
+  EXPECT_NEAR(report.max_radius_edge_ratio, std::sqrt(6.0) / 4.0, 1e-12);
+  EXPECT_NEAR(report.mean_radius_edge_ratio, std::sqrt(6.0) / 4.0, 1e-12);
+  // Edge a = sqrt(8): volume a³/(6·sqrt(2)) = 8/3.
+  EXPECT_NEAR(report.min_volume_mm3, 8.0 / 3.0, 1e-12);
+  EXPECT_NEAR(report.total_volume_mm3, 8.0 / 3.0, 1e-12);
+  ASSERT_EQ(report.volume_per_region_mm3.size(), 1u);
+  EXPECT_NEAR(report.volume_per_region_mm3.at(7), 8.0 / 3.0, 1e-12);
+  // Each face: sqrt(3)/4 · 8 = 2·sqrt(3).
+  EXPECT_NEAR(report.boundary_area_per_label_mm2.at(1), 4.0 * std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(report.boundary_area_per_label_mm2.at(2), 4.0 * std::sqrt(3.0), 1e-12);
+  ASSERT_EQ(report.dihedral_deg.counts.size(), 18u);
+  EXPECT_EQ(report.dihedral_deg.counts[7], 6u);  // 70.5° in [70, 80)
+}
+
+TEST(TetQuality, CornerTetrahedronAndInversion) {
+  TetMesh mesh;
+  mesh.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  mesh.tetrahedra = {{0, 1, 2, 3}, {0, 2, 1, 3}};
+  mesh.region_labels = {1, 2};
+  const auto report = measure_tet_quality(mesh);
+  // The corner tetrahedron has three right dihedral angles at the origin and
+  // acos(1/sqrt(3)) = 54.7356° at the others.
+  EXPECT_NEAR(report.max_dihedral_deg, 90.0, 1e-9);
+  EXPECT_NEAR(report.min_dihedral_deg, std::acos(1.0 / std::sqrt(3.0)) * 180.0 / std::acos(-1.0), 1e-9);
+  EXPECT_NEAR(report.min_volume_mm3, -1.0 / 6.0, 1e-15);
+  EXPECT_NEAR(report.total_volume_mm3, 0.0, 1e-15);
+  EXPECT_NEAR(report.volume_per_region_mm3.at(1), 1.0 / 6.0, 1e-15);
+  EXPECT_NEAR(report.volume_per_region_mm3.at(2), -1.0 / 6.0, 1e-15);
+  // Circumcentre (1/2, 1/2, 1/2): R = sqrt(3)/2 over the shortest edge 1.
+  EXPECT_NEAR(report.max_radius_edge_ratio, std::sqrt(3.0) / 2.0, 1e-12);
+}
+
+TEST(TetQuality, SliverHasExtremeAngles) {
+  TetMesh mesh;
+  // Four points nearly on a square: a flat sliver.
+  mesh.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 1e-3}, {0, 1, 0}};
+  mesh.tetrahedra = {{0, 1, 2, 3}};
+  mesh.region_labels = {0};
+  const auto report = measure_tet_quality(mesh);
+  EXPECT_LT(report.min_dihedral_deg, 1.0);
+  EXPECT_GT(report.max_dihedral_deg, 179.0);
+  EXPECT_GT(report.max_radius_edge_ratio, 0.7);  // R ≈ sqrt(2)/2 · ... over edge 1
+}
+
+TEST(TetQuality, EmptyMesh) {
+  const auto report = measure_tet_quality(TetMesh{});
+  EXPECT_EQ(report.tetrahedron_count, 0u);
+  EXPECT_EQ(report.total_volume_mm3, 0.0);
+}
+
+}  // namespace
+}  // namespace anatomesh
