@@ -191,6 +191,7 @@ int info_command(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{"anatomesh: medical scan data to simulation-ready surface and volume meshes (Frey 2004)", "anatomesh"};
   app.require_subcommand(1);
+  app.fallthrough();  // -v and -q also work after the subcommand
   bool verbose = false;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "Log every step");

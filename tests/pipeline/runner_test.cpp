@@ -102,3 +102,39 @@ TEST(Runner, MeshInputSkipsExtractionByDefault) {
 
 }  // namespace
 }  // namespace anatomesh::pipeline
+
+namespace anatomesh::pipeline {
+namespace {
+
+// A real MRI template whose direction matrix is not the identity (LPS: diag(-1, -1, 1)):
+// the extracted surface must be closed, manifold, outward and on the voxels' boundary in
+// physical coordinates, and the whole chain must keep its promises.
+TEST(RealImages, BrainTemplateWithFlippedDirection) {
+  const auto input = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
+  if (input.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  const Config config = parse_config_text("name: brain\ninput: " + input.string() +
+                                              "\nstages: [surface, smooth, simplify]\n"
+                                              "surface: {threshold: 100, largest_component: true}\n"
+                                              "simplify: {hausdorff_relative: 0.002}\n",
+                                          "brain.yaml", folder.path());
+  const CaseResult result = run_case(config.cases[0], null_logger());
+  ASSERT_TRUE(result.success) << result.error;
+  const auto& surface = result.report["stages"][1];
+  EXPECT_TRUE(surface["checks"]["closed"].get<bool>());
+  EXPECT_TRUE(surface["checks"]["manifold"].get<bool>());
+  EXPECT_TRUE(surface["checks"]["outward"].get<bool>());
+  EXPECT_EQ(surface["checks"]["self_intersecting_pairs"], 0);
+  EXPECT_EQ(surface["label_boundary_distance"]["vertices_over_bound"], 0);
+  EXPECT_GT(surface["checks"]["triangles"].get<int>(), 10000);
+  // The template spans x in [-90, 90] mm (LPS: x = -(i*2) + 90), so the head is centred near x = 0.
+  const SurfaceMesh written = read_surface(folder / "anatomesh_output/brain/surface.vtp");
+  const auto box = written.bounding_box();
+  EXPECT_LT(std::abs(0.5 * (box[0].x + box[1].x)), 10.0);
+  EXPECT_GT(box[1].x - box[0].x, 100.0);
+  const auto& simplify = result.report["stages"][3];
+  EXPECT_LE(simplify["hausdorff"]["max_mm"].get<double>(), 1.02 * simplify["hausdorff"]["bound_mm"].get<double>());
+}
+
+}  // namespace
+}  // namespace anatomesh::pipeline

@@ -14,6 +14,7 @@
 #include "anatomesh/simplification/simplify.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <queue>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "anatomesh/core/timer.h"
 #include "anatomesh/core/topology.h"
 #include "triangle_geometry.h"
+#include "triangle_grid.h"
 
 namespace anatomesh {
 namespace {
@@ -75,6 +77,7 @@ class Simplifier {
         min_quality_(options.min_quality) {
     build_reference();
     build_samples();
+    build_grid();
   }
 
   void collapse_pass();
@@ -88,6 +91,8 @@ class Simplifier {
   void refuse(SimplifyRefusal reason) { ++refusals[static_cast<std::size_t>(reason)]; }
   void build_reference();
   void build_samples();
+  void build_grid();
+  void update_grid(const std::vector<Candidate>& changed, TriangleId removed_first, TriangleId removed_second);
 
   // Checks shared by every operation; `removed` triangles are about to disappear, `changed` are
   // the triangles after the operation, `neighbours` unchanged triangles samples may move to.
@@ -96,7 +101,8 @@ class Simplifier {
   bool check_surface_envelope(const std::vector<Candidate>& changed);
   bool check_input_envelope(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
                             const std::vector<std::uint32_t>& neighbours);
-  bool check_self_intersection(const std::vector<Candidate>& changed, VertexId centre);
+  // `excluded` are the triangles the change replaces (they are tested in their new form).
+  bool check_self_intersection(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded);
   void commit_samples();
 
   bool within_epsilon_of_reference(const Vector3& p, std::uint32_t& hint) const;
@@ -115,7 +121,7 @@ class Simplifier {
   std::vector<Vector3> sample_position_;
   std::vector<std::uint32_t> sample_triangle_, sample_next_, triangle_first_sample_;
   // Workspace, reused so the hot loops do not allocate.
-  std::vector<std::uint32_t> ball_, other_ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
+  std::vector<std::uint32_t> ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
   std::vector<Candidate> changed_;
   std::vector<std::uint32_t> vertex_version_;
   struct QueueEntry {
@@ -124,7 +130,30 @@ class Simplifier {
     bool operator<(const QueueEntry& other) const { return squared_length > other.squared_length; }
   };
   std::priority_queue<QueueEntry> queue_;
+  std::optional<simplification::TriangleGrid> grid_;
 };
+
+void Simplifier::build_grid() {
+  // Cells of three mean input edges: triangles grow as the mesh coarsens, so each ends up in a
+  // handful of cells, while early on a cell holds a few dozen triangles.
+  double length_sum = 0.0;
+  for (const auto& tri : reference_.triangles) length_sum += distance(reference_.positions[tri[0]], reference_.positions[tri[1]]);
+  const double mean_edge = reference_.triangles.empty() ? 1.0 : length_sum / static_cast<double>(reference_.triangles.size());
+  grid_.emplace(3.0 * std::max(mean_edge, 1e-9), mesh_.triangle_slot_count());
+  for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+    const auto v = mesh_.triangle(TriangleId(t));
+    grid_->insert(t, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
+  }
+}
+
+void Simplifier::update_grid(const std::vector<Candidate>& changed, TriangleId removed_first, TriangleId removed_second) {
+  if (removed_first.valid()) grid_->remove(removed_first.index());
+  if (removed_second.valid()) grid_->remove(removed_second.index());
+  for (const Candidate& k : changed) {
+    grid_->remove(k.triangle);
+    grid_->insert(k.triangle, k.points[0], k.points[1], k.points[2]);
+  }
+}
 
 void Simplifier::build_reference() {
   const std::uint32_t vertex_count = mesh_.vertex_slot_count();
@@ -412,39 +441,58 @@ void Simplifier::commit_samples() {
   }
 }
 
-bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, VertexId centre) {
-  // The triangles within two rings of the centre that are not changed themselves.
-  other_ball_.clear();
-  mesh_.for_each_corner_around(centre, [&](Corner c) {
-    mesh_.for_each_corner_around(mesh_.vertex(M::next(c)), [&](Corner d) { other_ball_.push_back(M::triangle_of(d).index()); });
-  });
-  std::sort(other_ball_.begin(), other_ball_.end());
-  other_ball_.erase(std::unique(other_ball_.begin(), other_ball_.end()), other_ball_.end());
-  for (const Candidate& k : changed) {
-    const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
-    const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
-    for (std::uint32_t u : other_ball_) {
-      const auto box_vertices = mesh_.triangle(TriangleId(u));
-      const Vector3& q0 = mesh_.position(VertexId(box_vertices[0]));
-      const Vector3& q1 = mesh_.position(VertexId(box_vertices[1]));
-      const Vector3& q2 = mesh_.position(VertexId(box_vertices[2]));
-      const Vector3 other_low = component_min(component_min(q0, q1), q2), other_high = component_max(component_max(q0, q1), q2);
-      if (other_low.x > high.x || other_low.y > high.y || other_low.z > high.z || other_high.x < low.x || other_high.y < low.y ||
-          other_high.z < low.z) {
-        continue;
-      }
-      bool skip = false;
-      for (const Candidate& other : changed) skip |= other.triangle == u;
-      const auto v = mesh_.triangle(TriangleId(u));
-      for (int i = 0; i < 3 && !skip; ++i) {
-        for (int j = 0; j < 3; ++j) skip |= v[i] == k.vertices[j];
-      }
-      if (skip) continue;
-      const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
-      if (triangles_overlap(k.points.data(), points)) {
+// Triangles that share vertices touch there; shrinking both a little toward their centroids
+// separates a mere contact from a real overlap (a fan folding over itself, a fin folded back
+// over a shared edge), which the separating-axis test then sees.
+bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const Vector3* second, int shared_vertices) {
+  if (shared_vertices == 0) return triangles_overlap(first.data(), second);
+  constexpr double kShrink = 1e-4;
+  const Vector3 first_centre = (first[0] + first[1] + first[2]) / 3.0;
+  const Vector3 second_centre = (second[0] + second[1] + second[2]) / 3.0;
+  Vector3 a[3], b[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = first[i] + kShrink * (first_centre - first[i]);
+    b[i] = second[i] + kShrink * (second_centre - second[i]);
+  }
+  return triangles_overlap(a, b);
+}
+
+bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded) {
+  const auto shared_count = [](const std::array<std::uint32_t, 3>& x, const TriangleVertices& y) {
+    int shared = 0;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) shared += x[i] == y[j];
+    }
+    return shared;
+  };
+  for (std::size_t index = 0; index < changed.size(); ++index) {
+    const Candidate& k = changed[index];
+    // The changed triangles among themselves: a fan must not fold over itself.
+    for (std::size_t other = index + 1; other < changed.size(); ++other) {
+      const Candidate& m = changed[other];
+      if (overlap_beyond_contact(k.points, m.points.data(), shared_count(k.vertices, m.vertices))) {
         refuse(SimplifyRefusal::kSelfIntersection);
         return false;
       }
+    }
+    const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
+    const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
+    bool crossing = false;
+    grid_->for_each_near(low, high, [&](std::uint32_t u) {
+      if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+      const auto v = mesh_.triangle(TriangleId(u));
+      const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
+      const Vector3 other_low = component_min(component_min(points[0], points[1]), points[2]);
+      const Vector3 other_high = component_max(component_max(points[0], points[1]), points[2]);
+      if (other_low.x > high.x || other_low.y > high.y || other_low.z > high.z || other_high.x < low.x ||
+          other_high.y < low.y || other_high.z < low.z) {
+        return;
+      }
+      crossing = overlap_beyond_contact(k.points, points, shared_count(k.vertices, v));
+    });
+    if (crossing) {
+      refuse(SimplifyRefusal::kSelfIntersection);
+      return false;
     }
   }
   return true;
@@ -492,8 +540,9 @@ bool Simplifier::try_collapse(Corner c) {
   std::erase_if(neighbour_triangles_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
   if (!check_input_envelope(ball_, changed_, neighbour_triangles_)) return false;
   if (!check_surface_envelope(changed_)) return false;
-  if (!check_self_intersection(changed_, b)) return false;
+  if (!check_self_intersection(changed_, ball_)) return false;
   commit_samples();
+  update_grid(changed_, t0, t1);
   collapse_edge(mesh_, c);
   ++collapses;
   ++vertex_version_[b.index()];
@@ -553,8 +602,9 @@ void Simplifier::flip_pass() {
     old_triangles_ = {t0.index(), t1.index()};
     neighbour_triangles_.clear();
     if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_) || !check_surface_envelope(changed_)) continue;
-    if (!check_self_intersection(changed_, x0)) continue;
+    if (!check_self_intersection(changed_, old_triangles_)) continue;
     commit_samples();
+    update_grid(changed_, TriangleId::invalid(), TriangleId::invalid());
     flip_edge(mesh_, corner);
     ++flips;
     for (VertexId v : {x0, x1, a, b}) ++vertex_version_[v.index()];
@@ -598,12 +648,13 @@ void Simplifier::relocation_pass() {
     vertex_hint_[vi] = hint;
     neighbour_triangles_.clear();
     if (!check_shapes(changed_, old_min_quality) || !check_input_envelope(ball_, changed_, neighbour_triangles_) ||
-        !check_surface_envelope(changed_) || !check_self_intersection(changed_, v)) {
+        !check_surface_envelope(changed_) || !check_self_intersection(changed_, ball_)) {
       vertex_normal_[vi] = saved_normal;
       vertex_hint_[vi] = saved_hint;
       continue;
     }
     commit_samples();
+    update_grid(changed_, TriangleId::invalid(), TriangleId::invalid());
     mesh_.set_position(v, target);
     ++relocations;
     ++vertex_version_[vi];
