@@ -1,10 +1,15 @@
 // Prints the paper's Table I for given surfaces: np, ne of the input, npg, neg of the geometric
-// mesh, ε, time.  Usage: simplify_table RELATIVE_EPSILON FILE...
+// mesh, ε, time, and the two-sided Hausdorff distance measured independently.
+// Usage: simplify_table RELATIVE_EPSILON FILE...   (an image FILE is first turned into the
+// surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does)
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 
+#include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/image_io/image_io.h"
 #include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/simplification/simplify.h"
 #include "anatomesh/verification/hausdorff.h"
 
@@ -18,7 +23,19 @@ int main(int argc, char** argv) {
   std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | measured Hausdorff (mm) | refusals (top) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 2; i < argc; ++i) {
     try {
-      SurfaceMesh mesh = read_surface(argv[i]);
+      const std::string name = argv[i];
+      const bool image = name.ends_with(".mhd") || name.ends_with(".mha") || name.ends_with(".nii") || name.ends_with(".nii.gz") ||
+                         name.ends_with(".nrrd") || name.ends_with(".nhdr");
+      SurfaceMesh mesh;
+      if (image) {
+        const Image volume = read_image(name);
+        ExtractionOptions extraction;
+        for (std::int32_t label = 1; label < 256; ++label) extraction.labels.push_back(label);
+        mesh = extract_surface(volume, extraction);
+        smooth_taubin(mesh, {});
+      } else {
+        mesh = read_surface(name);
+      }
       const SurfaceMesh input = mesh;
       const auto np = mesh.vertex_count(), ne = mesh.triangle_count();
       const int passes = std::getenv("PASSES") ? std::atoi(std::getenv("PASSES")) : 4;

@@ -134,12 +134,12 @@ class Simplifier {
 };
 
 void Simplifier::build_grid() {
-  // Cells of three mean input edges: triangles grow as the mesh coarsens, so each ends up in a
-  // handful of cells, while early on a cell holds a few dozen triangles.
+  // Cells of two mean input edges: triangles grow as the mesh coarsens, so each ends up in a
+  // handful of cells, while early on a cell holds a dozen triangles.
   double length_sum = 0.0;
   for (const auto& tri : reference_.triangles) length_sum += distance(reference_.positions[tri[0]], reference_.positions[tri[1]]);
   const double mean_edge = reference_.triangles.empty() ? 1.0 : length_sum / static_cast<double>(reference_.triangles.size());
-  grid_.emplace(3.0 * std::max(mean_edge, 1e-9), mesh_.triangle_slot_count());
+  grid_.emplace(2.0 * std::max(mean_edge, 1e-9), mesh_.triangle_slot_count());
   for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
     const auto v = mesh_.triangle(TriangleId(t));
     grid_->insert(t, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
@@ -391,15 +391,26 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
   pending_samples_.clear();
   pending_targets_.clear();
   for (std::uint32_t t : old_triangles) {
+    // Where the changed triangle that replaces t exists, it is tried first: first fit, not
+    // best fit, is enough for the bound, and most samples stay where they were.
+    const Candidate* own = nullptr;
+    for (const Candidate& k : changed) {
+      if (k.triangle == t) own = &k;
+    }
     for (std::uint32_t s = triangle_first_sample_[t]; s != kNone; s = sample_next_[s]) {
       const Vector3& p = sample_position_[s];
-      double best = std::numeric_limits<double>::infinity();
-      std::uint32_t target = kNone;
-      for (const Candidate& k : changed) {
-        const double d = squared_distance_to_triangle(p, k.points[0], k.points[1], k.points[2]);
-        if (d < best) {
-          best = d;
-          target = k.triangle;
+      double best = own ? squared_distance_to_triangle(p, own->points[0], own->points[1], own->points[2])
+                        : std::numeric_limits<double>::infinity();
+      std::uint32_t target = own ? own->triangle : kNone;
+      if (!(best <= epsilon_squared_)) {
+        for (const Candidate& k : changed) {
+          if (&k == own) continue;
+          const double d = squared_distance_to_triangle(p, k.points[0], k.points[1], k.points[2]);
+          if (d < best) {
+            best = d;
+            target = k.triangle;
+            if (best <= epsilon_squared_) break;
+          }
         }
       }
       // The unchanged neighbours only when no changed triangle is within ε: a sample stays
@@ -412,6 +423,7 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
           if (d < best) {
             best = d;
             target = u;
+            if (best <= epsilon_squared_) break;
           }
         }
       }
@@ -479,7 +491,7 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
     const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
     bool crossing = false;
     grid_->for_each_near(low, high, [&](std::uint32_t u) {
-      if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+      if (crossing) return;
       const auto v = mesh_.triangle(TriangleId(u));
       const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
       const Vector3 other_low = component_min(component_min(points[0], points[1]), points[2]);
@@ -488,6 +500,7 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
           other_high.y < low.y || other_high.z < low.z) {
         return;
       }
+      if (std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
       crossing = overlap_beyond_contact(k.points, points, shared_count(k.vertices, v));
     });
     if (crossing) {
