@@ -23,6 +23,7 @@ nlohmann::json to_json(const SurfaceCheckReport& r) {
           {"manifold", r.manifold},
           {"consistently_oriented", r.consistently_oriented},
           {"outward", r.outward},
+          {"cavities", r.cavity_count},
           {"enclosed_volume_mm3", r.enclosed_volume_mm3},
           {"area_mm2", r.area_mm2},
           {"degenerate_triangles", r.degenerate_triangle_count},

@@ -111,3 +111,41 @@ TEST(Cli, ValidateAndRunConfigs) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, SimplifyWritesTableOneAndKeepsItsBound) {
+  TemporaryDirectory folder;
+  CommandResult result = run_cli("phantom torus -o torus.nii.gz --size 24 --spacing 0.6 0.6 0.6", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  result = run_cli("surface torus.nii.gz -o torus.ply", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  result = run_cli("smooth torus.ply -o smooth.ply --iterations 30 --preserve-ridges --ridge-angle-deg 60 --report smooth.json",
+                   folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  result = run_cli("simplify smooth.ply -o geometric.obj --hausdorff 0.05 --normal-angle-deg 30 --ridge-angle-deg 45 --report s.json",
+                   folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("| np | ne | epsilon (mm) | npg | neg |"), std::string::npos) << result.output;
+  const std::string report = anatomesh::testing::read_text_file(folder / "s.json");
+  EXPECT_NE(report.find("\"promises_kept\": true"), std::string::npos) << report;
+  // Both tolerance keys at once is an error, not a silent choice.
+  result = run_cli("simplify smooth.ply -o other.obj --hausdorff 0.05 --hausdorff-relative 0.01", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("not both"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "other.obj"));
+}
+
+TEST(Cli, VolumeRefusesASelfIntersectingSurfaceWithoutOutputs) {
+  TemporaryDirectory folder;
+  // Two overlapping tetrahedra written as one OFF surface.
+  write_text_file(folder / "crossing.off",
+                  "OFF\n8 8 0\n0 0 0\n2 0 0\n0 2 0\n0 0 2\n0.5 0.5 0.5\n2.5 0.5 0.5\n0.5 2.5 0.5\n0.5 0.5 2.5\n"
+                  "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n");
+  const CommandResult result = run_cli("volume crossing.off -o crossing.vtu", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("intersect"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "crossing.vtu"));
+}
+
+}  // namespace

@@ -2,8 +2,13 @@
 #include "anatomesh/verification/surface_check.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "anatomesh/verification/winding_number.h"
 
 #include "exact_predicates.h"
 #include "mesh_arrays.h"
@@ -162,6 +167,8 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
   std::vector<long> boundary_loops(component_count, 0);
   std::vector<char> has_boundary(component_count, 0);
   std::vector<double> signed_volume(component_count, 0.0);
+  std::vector<std::size_t> largest_face(component_count, 0);
+  std::vector<double> largest_area(component_count, -1.0);
   // Volumes relative to the box centre, not the origin, to keep the cancellation small.
   const Vector3 centre = 0.5 * (low + high);
   for (std::size_t f = 0; f < face_count; ++f) {
@@ -171,6 +178,11 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
     const Vector3 p1 = mesh.position(VertexId(t[1])) - centre;
     const Vector3 p2 = mesh.position(VertexId(t[2])) - centre;
     signed_volume[component[f]] += dot(p0, cross(p1, p2)) / 6.0;
+    const double area = norm(cross(p1 - p0, p2 - p0));
+    if (area > largest_area[component[f]]) {
+      largest_area[component[f]] = area;
+      largest_face[component[f]] = f;
+    }
   }
   for (std::size_t begin = 0; begin < half_edges.size();) {
     std::size_t end = begin + 1;
@@ -224,14 +236,31 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
     report.genus = -1;
   }
 
-  bool any_closed = false, all_positive = true;
+  // Orientation: a closed component with positive volume faces out of the object; one with
+  // negative volume is right only as the wall of a cavity, i.e. when the point just behind its
+  // largest triangle (inside, by its orientation) lies inside the whole object — winding number
+  // 1 — rather than outside it.
+  bool any_closed = false, all_outward = true;
+  std::vector<std::size_t> cavity_candidates;
   for (std::size_t c = 0; c < component_count; ++c) {
     if (has_boundary[c]) continue;
     any_closed = true;
     report.enclosed_volume_mm3 += signed_volume[c];
-    if (!(signed_volume[c] > 0.0)) all_positive = false;
+    if (!(signed_volume[c] > 0.0)) cavity_candidates.push_back(c);
   }
-  report.outward = report.consistently_oriented && any_closed && all_positive;
+  std::vector<char> cavity_ok(cavity_candidates.size(), 0);
+  tbb::parallel_for(std::size_t{0}, cavity_candidates.size(), [&](std::size_t i) {
+    const auto& t = triangles[largest_face[cavity_candidates[i]]];
+    const Vector3 p0 = mesh.position(VertexId(t[0])), p1 = mesh.position(VertexId(t[1])), p2 = mesh.position(VertexId(t[2]));
+    const Vector3 normal = cross(p1 - p0, p2 - p0);
+    const double length = norm(normal);
+    if (!(length > 0.0)) return;
+    const Vector3 behind = (p0 + p1 + p2) / 3.0 - (1e-3 * std::sqrt(0.5 * length) / length) * normal;
+    cavity_ok[i] = std::lround(winding_number(mesh, behind)) == 1;
+  });
+  for (char ok : cavity_ok) all_outward = all_outward && ok;
+  report.cavity_count = cavity_candidates.size();
+  report.outward = report.consistently_oriented && any_closed && report.enclosed_volume_mm3 > 0.0 && all_outward;
   return report;
 }
 

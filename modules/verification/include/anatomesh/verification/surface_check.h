@@ -32,9 +32,12 @@ struct SurfaceCheckReport {
   bool closed = false;                 // at least one triangle and no boundary edge
   bool manifold = false;               // no non-manifold edge and no non-manifold vertex
   bool consistently_oriented = false;  // every two-triangle edge is crossed in opposite directions
-  // Consistently oriented, at least one closed component, and every closed component has
-  // a positive signed volume (normals (p1-p0)x(p2-p0) point out of the enclosed space).
+  // Consistently oriented, at least one closed component, positive total volume, and every
+  // closed component faces out of the object: positive signed volume (normals (p1-p0)x(p2-p0)
+  // point out of the space it encloses), or negative volume as the wall of a cavity, checked
+  // by the winding number of the whole surface just behind its largest triangle being 1.
   bool outward = false;
+  std::size_t cavity_count = 0;        // closed components of negative volume (walls of cavities)
   // Sum of the signed volumes of the closed components, i.e. the integral of the winding
   // number: nested outward shells count their overlap twice.
   double enclosed_volume_mm3 = 0.0;
