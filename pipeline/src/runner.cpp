@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
@@ -59,6 +61,48 @@ void write_json_atomically(const nlohmann::json& json, const std::filesystem::pa
     stream.close();
     if (!stream) throw Error(path.string() + ": could not write the report");
   });
+}
+
+// The files an input consists of: a MetaImage or detached NRRD header names its data files
+// (one, a LIST, or a printf pattern with min max step), and a report must pin those too.
+std::vector<std::filesystem::path> input_files(const std::filesystem::path& input) {
+  std::vector<std::filesystem::path> files{input};
+  const std::string extension = lowercase_extension(input);
+  if (extension != ".mhd" && extension != ".nhdr") return files;
+  std::ifstream stream(input);
+  std::string line;
+  const auto folder = input.parent_path();
+  const std::string key = extension == ".mhd" ? "ElementDataFile" : "data file:";
+  bool list = false;
+  while (std::getline(stream, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (list) {
+      if (!line.empty()) files.push_back(folder / line);
+      continue;
+    }
+    if (extension == ".nhdr" && line.rfind("datafile:", 0) == 0) line = "data file:" + line.substr(9);
+    if (line.rfind(key, 0) != 0) continue;
+    std::string value = line.substr(line.find(extension == ".mhd" ? '=' : ':') + 1);
+    std::istringstream words(value);
+    std::string first;
+    words >> first;
+    if (first == "LIST") {
+      list = true;
+      continue;
+    }
+    if (first == "LOCAL") continue;
+    long minimum = 0, maximum = 0, step = 0;
+    if (first.find('%') != std::string::npos && (words >> minimum >> maximum >> step) && step != 0) {
+      for (long i = minimum; step > 0 ? i <= maximum : i >= maximum; i += step) {
+        std::vector<char> name(first.size() + 32);
+        std::snprintf(name.data(), name.size(), first.c_str(), i);
+        files.push_back(folder / name.data());
+      }
+    } else {
+      files.push_back(folder / first);
+    }
+  }
+  return files;
 }
 
 }  // namespace
@@ -227,7 +271,11 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     } else {
       const std::filesystem::path input = resolve_path(config, config.get_string("input"));
       if (!std::filesystem::exists(input)) throw Error(input.string() + ": input not found (key 'input')");
-      report["inputs"] = {{{"path", input.string()}, {"sha256", sha256_file(input)}}};
+      report["inputs"] = nlohmann::json::array();
+      for (const auto& file : input_files(input)) {
+        if (!std::filesystem::exists(file)) throw Error(input.string() + ": names data file " + file.string() + ", which is missing");
+        report["inputs"].push_back(nlohmann::json{{"path", file.string()}, {"sha256", sha256_file(file)}});
+      }
       const std::string kind = config.get_string("input_kind");
       bool as_image = kind == "image" || (kind == "auto" && is_image_path(input));
       if (kind == "auto" && lowercase_extension(input) == ".vtk") {

@@ -138,3 +138,24 @@ TEST(RealImages, BrainTemplateWithFlippedDirection) {
 
 }  // namespace
 }  // namespace anatomesh::pipeline
+
+namespace anatomesh::pipeline {
+namespace {
+
+TEST(RealImages, ReportHashesTheDetachedDataFilesOfAHeader) {
+  const auto input = testing::shared_data("slices/vtkdata_headsq/quarter.nhdr");
+  if (input.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  const Config config = parse_config_text("name: head\ninput: " + input.string() +
+                                              "\nstages: [surface]\nsurface: {threshold: 1150, largest_component: true}\n",
+                                          "head.yaml", folder.path());
+  const CaseResult result = run_case(config.cases[0], null_logger());
+  ASSERT_TRUE(result.success) << result.error;
+  ASSERT_EQ(result.report["inputs"].size(), 94u);  // the header and its 93 slices
+  EXPECT_NE(result.report["inputs"][93]["path"].get<std::string>().find("quarter.93"), std::string::npos);
+  EXPECT_EQ(result.report["inputs"][1]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_TRUE(result.report["stages"][1]["checks"]["closed"].get<bool>());
+}
+
+}  // namespace
+}  // namespace anatomesh::pipeline
