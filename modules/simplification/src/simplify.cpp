@@ -50,9 +50,12 @@ struct Reference {
   // Triangles around each vertex (compressed rows): a feature vertex has one normal per side.
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;
 
+  // Corner positions per triangle, contiguous: the walks read them in the innermost loop.
+  std::vector<std::array<Vector3, 3>> corners;
+
   double squared_distance(const Vector3& p, std::uint32_t t) const {
-    const auto& v = triangles[t];
-    return squared_distance_to_triangle(p, positions[v[0]], positions[v[1]], positions[v[2]]);
+    const auto& c = corners[t];
+    return squared_distance_to_triangle(p, c[0], c[1], c[2]);
   }
   Vector3 triangle_normal(std::uint32_t t) const {
     const auto& v = triangles[t];
@@ -105,6 +108,7 @@ class Simplifier {
   bool check_self_intersection(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded);
   void commit_samples();
 
+  double descend(const Vector3& p, std::uint32_t& t, double stop_squared) const;
   bool within_epsilon_of_reference(const Vector3& p, std::uint32_t& hint) const;
   Vector3 project_to_reference(const Vector3& p, std::uint32_t& hint) const;
   Candidate make_candidate(TriangleId t, VertexId moved, const Vector3& moved_to, VertexId replaced = VertexId::invalid()) const;
@@ -162,8 +166,10 @@ void Simplifier::build_reference() {
   reference_.triangles.resize(triangle_count);
   reference_.neighbours.resize(triangle_count);
   reference_.vertex_normals.assign(vertex_count, Vector3{});
+  reference_.corners.resize(triangle_count);
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     reference_.triangles[t] = mesh_.triangle(TriangleId(t));
+    for (int i = 0; i < 3; ++i) reference_.corners[t][i] = mesh_.position(VertexId(reference_.triangles[t][i]));
     const Vector3 weighted = mesh_.triangle_normal_unnormalized(TriangleId(t));
     for (int i = 0; i < 3; ++i) {
       const Corner o = mesh_.opposite(M::corner(TriangleId(t), i));
@@ -226,46 +232,11 @@ void Simplifier::build_samples() {
   }
 }
 
-bool Simplifier::within_epsilon_of_reference(const Vector3& p, std::uint32_t& hint) const {
-  std::uint32_t t = hint;
+// Greedy descent over the input's adjacency from `t` toward the triangle nearest to p, stopping
+// as soon as the distance is at most `stop_squared`; returns the squared distance reached.
+double Simplifier::descend(const Vector3& p, std::uint32_t& t, double stop_squared) const {
   double d = reference_.squared_distance(p, t);
-  // Greedy descent over the input's adjacency, then one ring further before giving up.
-  for (int step = 0; step < 64 && d > epsilon_squared_; ++step) {
-    std::uint32_t best = t;
-    double best_d = d;
-    for (std::uint32_t u : reference_.neighbours[t]) {
-      if (u == kNone) continue;
-      const double du = reference_.squared_distance(p, u);
-      if (du < best_d) {
-        best_d = du;
-        best = u;
-      }
-    }
-    if (best == t) {
-      for (std::uint32_t u : reference_.neighbours[t]) {
-        if (u == kNone) continue;
-        for (std::uint32_t w : reference_.neighbours[u]) {
-          if (w == kNone) continue;
-          const double dw = reference_.squared_distance(p, w);
-          if (dw < best_d) {
-            best_d = dw;
-            best = w;
-          }
-        }
-      }
-      if (best == t) break;
-    }
-    t = best;
-    d = best_d;
-  }
-  hint = t;
-  return d <= epsilon_squared_;
-}
-
-Vector3 Simplifier::project_to_reference(const Vector3& p, std::uint32_t& hint) const {
-  std::uint32_t t = hint;
-  double d = reference_.squared_distance(p, t);
-  for (int step = 0; step < 64; ++step) {
+  for (int step = 0; step < 64 && d > stop_squared; ++step) {
     std::uint32_t best = t;
     for (std::uint32_t u : reference_.neighbours[t]) {
       if (u == kNone) continue;
@@ -278,12 +249,40 @@ Vector3 Simplifier::project_to_reference(const Vector3& p, std::uint32_t& hint) 
     if (best == t) break;
     t = best;
   }
-  hint = t;
-  // Closest point on triangle t: p moved along the triangle normal when it projects inside,
-  // else the nearest point of an edge (recovered by bisection-free search over the edges).
-  const auto& v = reference_.triangles[t];
-  const Vector3 &a = reference_.positions[v[0]], &b = reference_.positions[v[1]], &c = reference_.positions[v[2]];
-  const Vector3 n = reference_.triangle_normal(t);
+  return d;
+}
+
+bool Simplifier::within_epsilon_of_reference(const Vector3& p, std::uint32_t& hint) const {
+  double d = descend(p, hint, epsilon_squared_);
+  // Stuck above ε: look one ring further before concluding, and descend again from there.
+  for (int retry = 0; retry < 4 && d > epsilon_squared_; ++retry) {
+    std::uint32_t best = hint;
+    double best_d = d;
+    for (std::uint32_t u : reference_.neighbours[hint]) {
+      if (u == kNone) continue;
+      for (std::uint32_t w : reference_.neighbours[u]) {
+        if (w == kNone) continue;
+        const double dw = reference_.squared_distance(p, w);
+        if (dw < best_d) {
+          best_d = dw;
+          best = w;
+        }
+      }
+    }
+    if (best == hint) break;
+    hint = best;
+    d = descend(p, hint, epsilon_squared_);
+  }
+  return d <= epsilon_squared_;
+}
+
+Vector3 Simplifier::project_to_reference(const Vector3& p, std::uint32_t& hint) const {
+  descend(p, hint, 0.0);
+  // Closest point on the triangle reached: p moved along the normal when that lands inside,
+  // else the nearest point of an edge.
+  const auto& corner = reference_.corners[hint];
+  const Vector3 &a = corner[0], &b = corner[1], &c = corner[2];
+  const Vector3 n = reference_.triangle_normal(hint);
   const Vector3 in_plane = p - dot(p - a, n) * n;
   if (squared_distance_to_triangle(in_plane, a, b, c) < 1e-24) return in_plane;
   Vector3 best_point = a;
