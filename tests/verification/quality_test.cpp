@@ -119,3 +119,32 @@ TEST(TetQuality, EmptyMesh) {
 
 }  // namespace
 }  // namespace anatomesh
+
+#include "anatomesh/verification/hausdorff.h"
+
+namespace anatomesh {
+namespace {
+
+// Regression: a sample budget below six samples per triangle made the spacing grow forever.
+TEST(Hausdorff, TinyBudgetStillTerminatesAndMeasures) {
+  const SurfaceMesh fine = testing::make_icosphere(3, 1.0);
+  SurfaceMesh scaled = fine;
+  for (std::uint32_t v = 0; v < scaled.vertex_slot_count(); ++v) scaled.set_position(VertexId(v), 1.1 * scaled.position(VertexId(v)));
+  const HausdorffReport report = measure_hausdorff(fine, scaled, {.tolerance_mm = 0.05, .max_samples_per_side = 10});
+  EXPECT_NEAR(report.max_mm, 0.1, 0.01);  // the spheres are 0.1 apart along every normal
+  EXPECT_EQ(report.fraction_over_tolerance, 1.0);
+}
+
+TEST(Hausdorff, IdenticalSurfacesAreAtZeroAndShiftedOnesAtTheShift) {
+  const SurfaceMesh a = testing::make_torus(30, 12, 3.0, 1.0);
+  EXPECT_LT(measure_hausdorff(a, a, {.sample_spacing_mm = 0.05}).max_mm, 1e-12);
+  SurfaceMesh b = a;
+  for (std::uint32_t v = 0; v < b.vertex_slot_count(); ++v) b.set_position(VertexId(v), b.position(VertexId(v)) + Vector3{0, 0, 0.2});
+  const HausdorffReport shifted = measure_hausdorff(a, b, {.sample_spacing_mm = 0.05, .tolerance_mm = 0.1});
+  EXPECT_GT(shifted.max_mm, 0.15);
+  EXPECT_LE(shifted.max_mm, 0.2 + 1e-9);
+  EXPECT_GT(shifted.samples_over_tolerance, 0u);
+}
+
+}  // namespace
+}  // namespace anatomesh

@@ -107,8 +107,10 @@ HausdorffReport measure_hausdorff(const SurfaceMesh& first, const SurfaceMesh& s
     spacing = options.tolerance_mm > 0.0 ? 0.25 * options.tolerance_mm
                                          : 1e-3 * std::max(first.bounding_box_diagonal(), second.bounding_box_diagonal());
   }
-  // Coarsen the spacing until both sides fit the sample budget.
-  while (std::max(sample_count(first_triangles, spacing), sample_count(second_triangles, spacing)) > options.max_samples_per_side) {
+  // Coarsen the spacing until both sides fit the sample budget; a budget below the minimum of
+  // six samples per triangle (vertices and edge midpoints) is raised to that minimum.
+  const std::size_t budget = std::max(options.max_samples_per_side, 6 * std::max(first_triangles.size(), second_triangles.size()));
+  while (std::max(sample_count(first_triangles, spacing), sample_count(second_triangles, spacing)) > budget) {
     spacing *= 1.25;
   }
   Tree first_tree(first_triangles.begin(), first_triangles.end());

@@ -17,7 +17,7 @@ struct HausdorffOptions {
   double sample_spacing_mm = 0.0;
   double tolerance_mm = 0.0;  // ε: the report counts the samples farther than this; 0 = none
   // Upper bound on samples per side, so a huge mesh cannot take unbounded time; the spacing
-  // grows to fit and the report says which spacing was used.
+  // grows to fit and the report says which spacing was used. Never below six per triangle.
   std::size_t max_samples_per_side = 3'000'000;
 };
 
