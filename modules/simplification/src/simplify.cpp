@@ -178,6 +178,18 @@ void Simplifier::build_reference() {
     }
   }
   for (auto& n : reference_.vertex_normals) n = normalized(n);
+  // The normal of P1 is the input surface's, estimated over the first ring of triangles; on
+  // scanned and voxel surfaces that estimate is noisy, so it is averaged once more over the
+  // neighbouring vertices (feature vertices use their per-side triangle normals instead).
+  {
+    std::vector<Vector3> averaged(vertex_count, Vector3{});
+    for (std::uint32_t t = 0; t < triangle_count; ++t) {
+      const auto& tri = reference_.triangles[t];
+      const Vector3 sum = reference_.vertex_normals[tri[0]] + reference_.vertex_normals[tri[1]] + reference_.vertex_normals[tri[2]];
+      for (std::uint32_t v : tri) averaged[v] += sum;
+    }
+    for (std::uint32_t v = 0; v < vertex_count; ++v) reference_.vertex_normals[v] = normalized(averaged[v]);
+  }
   reference_.vertex_triangle_start.assign(vertex_count + 1, 0);
   for (const auto& tri : reference_.triangles) {
     for (std::uint32_t v : tri) ++reference_.vertex_triangle_start[v + 1];
