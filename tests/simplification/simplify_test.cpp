@@ -77,7 +77,8 @@ TEST(Simplify, SphereStaysWithinTheTwoSidedBound) {
   const double epsilon = 0.05;
   const SimplifyReport report = simplify(mesh, {.hausdorff = epsilon});
   ASSERT_EQ(mesh.validate(), "");
-  EXPECT_LT(report.output_triangle_count, input.triangle_count() / 3) << "a 0.05 mm bound on a 10 mm sphere allows far fewer triangles";
+  // Chords of 2·sqrt(2ερ) ≈ 1.8 mm at the working tolerance, against 0.8 mm input edges.
+  EXPECT_LT(report.output_triangle_count, input.triangle_count() * 2 / 5) << "a 0.05 mm bound on a 10 mm sphere allows far fewer triangles";
   EXPECT_EQ(report.output_triangle_count, mesh.triangle_count());
   EXPECT_LE(one_sided_distance(mesh, input, 4), epsilon * 1.02);
   EXPECT_LE(one_sided_distance(input, mesh, 2), epsilon * 1.02);

@@ -35,10 +35,11 @@ using simplification::triangles_overlap;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 // Both envelope checks are exact only at their samples; between samples the distance can rise a
-// little (the distance to a piecewise-linear surface bends at its creases). Working to 90% of ε
-// keeps the densely measured distance within ε on every surface of the Table I benchmark (at
-// 100% it reached 1.13 ε on the hip bone, at 90% at most 1.006 ε, within the 2% sampling slack).
-constexpr double kWorkingFraction = 0.9;
+// little (the distance to a piecewise-linear surface bends at its creases). Working to 85% of ε
+// keeps the densely measured distance within ε on the real surfaces of the Table I benchmark
+// and the brain template: at 100% it reached 1.13 ε on the hip bone, at 90% 1.04 ε on the
+// brain, at 85% at most 0.94 ε (docs/benchmarks.md).
+constexpr double kWorkingFraction = 0.85;
 constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabelInterface | kEdgeRequired;
 
 // The frozen input surface.
