@@ -69,6 +69,10 @@ class SectionFlags {
           std::string choices;
           for (auto choice : key->choices) choices += (choices.empty() ? "" : "|") + std::string(choice);
           option->type_name(choices);
+        } else {
+          std::string name(type_name(key->type));
+          std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+          option->type_name(name);
         }
         options_[key] = option;
       }
