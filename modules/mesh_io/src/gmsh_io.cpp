@@ -305,11 +305,7 @@ void write_gmsh(const TetMesh& mesh, const std::filesystem::path& path, const Vo
     out += '\n';
   }
   for (const Vector3& p : mesh.points) {
-    append_number(out, p.x);
-    out += ' ';
-    append_number(out, p.y);
-    out += ' ';
-    append_number(out, p.z);
+    append_point(out, p);
     out += '\n';
   }
   out += "$EndNodes\n$Elements\n";

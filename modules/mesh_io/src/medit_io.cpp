@@ -139,11 +139,7 @@ void write_medit(const MeditMesh& mesh, const std::filesystem::path& path) {
   append_integer(out, static_cast<std::int64_t>(mesh.vertices.size()));
   out += '\n';
   for (const Vector3& p : mesh.vertices) {
-    append_number(out, p.x);
-    out += ' ';
-    append_number(out, p.y);
-    out += ' ';
-    append_number(out, p.z);
+    append_point(out, p);
     out += " 0\n";
   }
   const auto append_elements = [&out](const char* keyword, const auto& elements, const std::vector<std::int32_t>& refs) {

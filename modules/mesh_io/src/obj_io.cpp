@@ -72,11 +72,7 @@ void write_obj(const TriangleSoup& soup, const std::filesystem::path& path) {
   out += "# written by anatomesh\n";
   for (const Vector3& p : soup.positions) {
     out += "v ";
-    append_number(out, p.x);
-    out += ' ';
-    append_number(out, p.y);
-    out += ' ';
-    append_number(out, p.z);
+    append_point(out, p);
     out += '\n';
   }
   for (const TriangleVertices& triangle : soup.triangles) {

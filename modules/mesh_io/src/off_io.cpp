@@ -85,11 +85,7 @@ void write_off(const TriangleSoup& soup, const std::filesystem::path& path) {
   append_integer(out, static_cast<std::int64_t>(soup.triangles.size()));
   out += " 0\n";
   for (const Vector3& p : soup.positions) {
-    append_number(out, p.x);
-    out += ' ';
-    append_number(out, p.y);
-    out += ' ';
-    append_number(out, p.z);
+    append_point(out, p);
     out += '\n';
   }
   for (const TriangleVertices& triangle : soup.triangles) {

@@ -69,6 +69,14 @@ void append_number(std::string& out, double value) {
   out.append(buffer, result.ptr);
 }
 
+void append_point(std::string& out, const Vector3& p) {
+  append_number(out, p.x);
+  out += ' ';
+  append_number(out, p.y);
+  out += ' ';
+  append_number(out, p.z);
+}
+
 void append_integer(std::string& out, std::int64_t value) {
   char buffer[24];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);

@@ -2,6 +2,8 @@
 // line-counting tokenizer over std::from_chars, number formatting and error phrasing.
 #pragma once
 
+#include "anatomesh/core/vector3.h"
+
 #include <bit>
 #include <charconv>
 #include <cstdint>
@@ -33,6 +35,8 @@ bool equals_ignoring_case(std::string_view a, std::string_view b);
 
 // Shortest text that reads back to the same double (std::to_chars), appended to `out`.
 void append_number(std::string& out, double value);
+// The three coordinates of p, separated by spaces (no newline).
+void append_point(std::string& out, const Vector3& p);
 void append_integer(std::string& out, std::int64_t value);
 
 // Whitespace-separated tokens over a text held in memory, with the line number of the last
