@@ -32,10 +32,11 @@ const std::vector<KeyDescriptor>& table() {
        "How to read input: auto decides by extension (.vtk is tried as an image first).", ""},
       {"", "output_directory", ValueType::kPath, "", std::string("anatomesh_output"), 0, 0, {},
        "Folder for every case's outputs and report.json. Relative to the config file.", ""},
-      {"", "stages", ValueType::kStringList, "", Strings{"surface", "smooth", "simplify", "volume"}, 0, 0,
+      {"", "stages", ValueType::kStringList, "", Strings{"surface", "smooth", "volume"}, 0, 0,
        {"surface", "smooth", "simplify", "volume"},
        "Stages to run, in this order. 'surface' extracts a surface from an image; for a surface-mesh input "
-       "it is skipped when stages is not given.", ""},
+       "it is skipped when stages is not given. 'simplify' (the geometric mesh) is not in the default "
+       "chain: its coarse, curvature-sized triangles are not yet a computational mesh for TetGen.", ""},
       // ----- phantom --------------------------------------------------------------------
       {"phantom", "shape", ValueType::kEnum, "", {}, 0, 0, {"sphere", "torus", "bifurcation_aneurysm", "nested_spheres"},
        "Generate a synthetic label map of this analytic shape instead of reading input.", ""},

@@ -21,6 +21,7 @@ TEST(Runner, SpherePhantomEndToEnd) {
   testing::TemporaryDirectory folder;
   const Config config = parse_config_text(
       "name: sphere\nphantom: {shape: sphere, size: 20, spacing: [1, 1, 1]}\nsmooth: {iterations: 10}\n"
+      "stages: [surface, smooth, simplify, volume]\n"
       "output:\n  surface_files: [surface.vtp, surface.stl]\n  volume_files: [volume.vtu, volume.msh, volume.mesh]\n",
       "inline.yaml", folder.path());
   const CaseResult result = run_case(config.cases[0], null_logger());
