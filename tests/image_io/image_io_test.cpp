@@ -122,7 +122,13 @@ TEST(ReadImage, FrogTissueMetaImageLabels) {
   EXPECT_EQ(*labels.begin(), 0.0f);
   EXPECT_EQ(*labels.rbegin(), 29.0f);
   const auto labelled = std::count_if(image.values.begin(), image.values.end(), [](float v) { return v > 0.0f; });
-  EXPECT_EQ(labelled, 1154287);
+  // Counted independently by inflating frogtissue.zraw with Python's zlib. The data README's
+  // 1,154,287 comes from a reader that, like ITK 5.2's MetaIO, loses the end of the compressed
+  // stream (regression: our reads differed from one run to the next).
+  EXPECT_EQ(labelled, 1156957);
+  // The same file read again gives the same voxels, bit for bit.
+  const Image again = read_image(path);
+  EXPECT_TRUE(again.values == image.values);
 }
 
 TEST(ReadImage, NiftiTemplateKeepsItkLpsGeometry) {

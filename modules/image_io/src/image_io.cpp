@@ -116,7 +116,12 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
     throw Error(name + ": the image data is shorter than its header says (" +
                 complaints.substr(0, complaints.find('\n')) + ")");
   }
-  return from_itk(*reader->GetOutput());
+  Image image = from_itk(*reader->GetOutput());
+  const std::string extension = image_extension(path);
+  if (extension == ".mhd" || extension == ".mha") {
+    if (auto voxels = read_compressed_meta_voxels(path, image.voxel_count())) image.values = std::move(*voxels);
+  }
+  return image;
 }
 
 Image read_with_itk(const fs::path& path, const QuietItk& quiet) {

@@ -74,4 +74,9 @@ void write_legacy_vtk(const Image& image, const std::filesystem::path& path, Pix
 // DICOM series through GDCM (see dicom_series.cpp).
 Image read_dicom_folder(const std::filesystem::path& folder);
 
+// The voxels of a zlib-compressed MetaImage (.mhd + .zraw, or .mha with LOCAL data), inflated by
+// us and checked to be complete; nullopt when the file is not compressed or not a case handled
+// here (then ITK's voxels are used). Throws Error on incomplete or corrupt compressed data.
+std::optional<std::vector<float>> read_compressed_meta_voxels(const std::filesystem::path& header_path, std::size_t voxel_count);
+
 }  // namespace anatomesh::image_io_detail

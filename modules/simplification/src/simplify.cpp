@@ -223,14 +223,14 @@ void Simplifier::build_samples() {
     triangle_first_sample_[t] = s;
   };
   for (std::uint32_t v = 0; v < vertex_count; ++v) attach(reference_.positions[v], vertex_hint_[v]);
-  // Each input triangle is sampled on a barycentric grid about 1.5 ε apart (its corners are the
+  // Each input triangle is sampled on a barycentric grid about ε apart (its corners are the
   // vertex samples above): the distance from the input to the result is a minimum over result
   // triangles, so it can peak inside an input triangle that straddles a crease of the result.
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const auto& tri = reference_.triangles[t];
     const Vector3 &a = reference_.positions[tri[0]], &b = reference_.positions[tri[1]], &c = reference_.positions[tri[2]];
     const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-    const int n = std::clamp(static_cast<int>(std::ceil(longest / (1.5 * epsilon_))), 1, 4);
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 1, 6);
     if (n == 1) {
       attach((a + b + c) / 3.0, t);
       continue;
