@@ -319,8 +319,13 @@ int main(int argc, char** argv) {
       const LabelBoundaryDistance distance = measure_label_boundary_distance(mesh, image, options);
       report["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm},
                                            {"bound_mm", 0.5 * image.voxel_diagonal()}, {"vertices_over_bound", distance.vertices_over_bound}};
-      write_surface(mesh, surface_output);
       write_report_file(surface_report, report);
+      require_closed_outward(report["checks"], "surface");
+      if (distance.vertices_over_bound > 0) {
+        throw Error("surface: " + std::to_string(distance.vertices_over_bound) +
+                    " vertices lie farther than half a voxel diagonal from the label boundary");
+      }
+      write_surface(mesh, surface_output);
       print_surface_summary(surface_output, report["checks"]);
       return 0;
     }

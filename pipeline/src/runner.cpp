@@ -42,18 +42,6 @@ bool is_image_path(const std::filesystem::path& path) {
   return false;
 }
 
-// Extraction promises a closed, manifold, outward surface; a broken promise fails the case.
-void require_closed_outward(const nlohmann::json& checks, const std::string& stage) {
-  std::string broken;
-  if (!checks["closed"].get<bool>()) broken += " not closed (" + std::to_string(checks["boundary_edges"].get<std::size_t>()) + " open edges);";
-  if (!checks["manifold"].get<bool>()) broken += " not manifold;";
-  if (!checks["outward"].get<bool>()) broken += " not outward-oriented;";
-  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
-    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
-  }
-  if (!broken.empty()) throw Error(stage + ": the surface fails its checks:" + broken);
-}
-
 void write_json_atomically(const nlohmann::json& json, const std::filesystem::path& path) {
   write_file_atomically(path, [&](const std::filesystem::path& temporary) {
     std::ofstream stream(temporary, std::ios::binary);
@@ -228,6 +216,18 @@ VolumeOptions volume_options(const CaseConfig& config) {
   options.timeout_seconds = config.get_real("volume.timeout_seconds");
   options.preflight = config.get_bool("volume.preflight");
   return options;
+}
+
+// Extraction promises a closed, manifold, outward surface; a broken promise fails the case.
+void require_closed_outward(const nlohmann::json& checks, const std::string& stage) {
+  std::string broken;
+  if (!checks["closed"].get<bool>()) broken += " not closed (" + std::to_string(checks["boundary_edges"].get<std::size_t>()) + " open edges);";
+  if (!checks["manifold"].get<bool>()) broken += " not manifold;";
+  if (!checks["outward"].get<bool>()) broken += " not outward-oriented;";
+  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
+    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
+  }
+  if (!broken.empty()) throw Error(stage + ": the surface fails its checks:" + broken);
 }
 
 std::size_t BatchResult::failure_count() const {

@@ -59,6 +59,10 @@ struct StageFailure : Error {
   nlohmann::json report;
 };
 
+// Extraction promises a closed, manifold, outward surface without self-intersections: throws
+// Error naming what `checks` (surface_checks_json) shows broken.
+void require_closed_outward(const nlohmann::json& checks, const std::string& stage);
+
 // The smooth and simplify stages with their independent checks, as the runner and the one-shot
 // subcommands both run them. The simplify stage throws StageFailure when a promise is broken.
 nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, const Logger& logger);
