@@ -309,17 +309,19 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     if (have_surface && !config.is_set("stages")) std::erase(stages, "surface");
     TetMesh volume;
     bool have_volume = false;
+    // What counts as inside, decided once: without labels or threshold it scans every voxel.
+    const ExtractionOptions inside = have_image ? extraction_options(config, image) : ExtractionOptions{};
     for (const std::string& stage : stages) {
       const Stopwatch stage_time;
       nlohmann::json stage_json{{"stage", stage}};
       if (stage == "surface") {
         if (!have_image) throw Error("stage 'surface' needs an image input, but " + config.get_string("input") + " is a surface mesh");
         ExtractionReport extraction;
-        surface = extract_surface(image, extraction_options(config, image), &extraction, logger);
+        surface = extract_surface(image, inside, &extraction, logger);
         have_surface = true;
         stage_json["extraction"] = to_json(extraction);
         stage_json["checks"] = surface_checks_json(surface);
-        const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, extraction_options(config, image));
+        const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, inside);
         stage_json["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm},
                                                  {"mean_mm", distance.mean_distance_mm},
                                                  {"bound_mm", 0.5 * image.voxel_diagonal()},
@@ -334,7 +336,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         if (!have_surface) throw Error("stage 'smooth' needs a surface");
         stage_json.update(run_smooth_stage(surface, config, logger));
         if (have_image) {
-          const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, extraction_options(config, image));
+          const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, inside);
           stage_json["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm}};
         }
       } else if (stage == "simplify") {

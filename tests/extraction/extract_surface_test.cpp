@@ -98,18 +98,7 @@ void expect_valid_closed_outward(const SurfaceMesh& mesh) {
   EXPECT_GT(signed_volume(mesh), 0.0);
 }
 
-template <class Function>
-void expect_error(Function&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown";
-  } catch (const Error& error) {
-    const std::string message = error.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' lacks '" << part << "'";
-    }
-  }
-}
+using testing::expect_error;
 
 ExtractionOptions label_options(std::vector<std::int32_t> labels) {
   ExtractionOptions options;

@@ -21,19 +21,7 @@ using testing::shared_data;
 using testing::TemporaryDirectory;
 using testing::write_text_file;
 
-// Runs f, expects an Error whose message contains every one of `parts`.
-template <class Function>
-void expect_error(Function&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown";
-  } catch (const Error& error) {
-    const std::string message = error.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' lacks '" << part << "'";
-    }
-  }
-}
+using testing::expect_error;
 
 void expect_near(const Vector3& a, const Vector3& b, double tolerance) {
   EXPECT_NEAR(a.x, b.x, tolerance);

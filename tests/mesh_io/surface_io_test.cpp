@@ -18,16 +18,7 @@ namespace {
 using testing::TemporaryDirectory;
 using testing::write_text_file;
 
-// Message of the Error thrown by f, or "" when none is thrown.
-template <class Function>
-std::string error_message(Function&& f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
+using testing::error_message;
 
 // A labelled test surface: an icosphere whose labels follow the octant of each triangle,
 // with one vertex fan deleted so the writer must skip dead slots and renumber.

@@ -17,15 +17,7 @@ namespace {
 using testing::TemporaryDirectory;
 using testing::write_text_file;
 
-template <class Function>
-std::string error_message(Function&& f) {
-  try {
-    f();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
+using testing::error_message;
 
 // Two unit cubes side by side along x, each cut into the 6 Kuhn tetrahedra around its main
 // diagonal (conforming across the shared face); region 1 on the left, region 2 on the right.

@@ -1,10 +1,14 @@
 // Shared helpers for the tests: small meshes written inline, temporary folders, real-data lookup.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
+#include "anatomesh/core/error.h"
 #include "anatomesh/core/surface_mesh.h"
 
 namespace anatomesh::testing {
@@ -35,6 +39,31 @@ SurfaceMesh make_torus(int major_segments, int minor_segments, double major_radi
 SurfaceMesh make_grid(int cells_x, int cells_y, double cell = 1.0);  // flat square in z = 0
 // A corpus for mutation tests: every mesh above in a few sizes.
 std::vector<SurfaceMesh> mesh_corpus();
+
+// The message of the anatomesh::Error that f throws, or "" when it throws none.
+template <class Function>
+std::string error_message(Function&& f) {
+  try {
+    f();
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// Runs f and expects an anatomesh::Error whose message contains every one of `parts`.
+template <class Function>
+void expect_error(Function&& f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no Error thrown";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    for (const std::string& part : parts) {
+      EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' lacks '" << part << "'";
+    }
+  }
+}
 
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 std::string read_text_file(const std::filesystem::path& path);
