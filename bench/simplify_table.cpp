@@ -1,7 +1,8 @@
 // Prints the paper's Table I for given surfaces: np, ne of the input, npg, neg of the geometric
 // mesh, ε, time, and the two-sided Hausdorff distance measured independently.
 // Usage: simplify_table RELATIVE_EPSILON FILE...   (an image FILE is first turned into the
-// surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does)
+// surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does).
+// MEASURE=0 in the environment skips the Hausdorff measurement (for profiling the simplifier).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
       for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
         if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;
       }
-      const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+      const bool measure = !(std::getenv("MEASURE") && std::string(std::getenv("MEASURE")) == "0");
+      const HausdorffReport measured = measure ? measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm}) : HausdorffReport{};
       std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %.4g (%.3f eps; out %.3f in %.3f) | %s %zu |\n", argv[i], np, ne,
                   report.hausdorff_mm, report.output_vertex_count, report.output_triangle_count, report.seconds, measured.max_mm,
                   measured.max_mm / report.hausdorff_mm, measured.from_first_max_mm / report.hausdorff_mm,

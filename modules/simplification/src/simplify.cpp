@@ -30,6 +30,7 @@ namespace {
 
 using M = SurfaceMesh;
 using simplification::squared_distance_to_triangle;
+using simplification::PreparedTriangle;
 using simplification::triangle_quality;
 using simplification::triangles_overlap;
 
@@ -51,13 +52,10 @@ struct Reference {
   // Triangles around each vertex (compressed rows): a feature vertex has one normal per side.
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;
 
-  // Corner positions per triangle, contiguous: the walks read them in the innermost loop.
-  std::vector<std::array<Vector3, 3>> corners;
+  // Triangles prepared for distance queries, contiguous: the walks read them in the innermost loop.
+  std::vector<PreparedTriangle> prepared;
 
-  double squared_distance(const Vector3& p, std::uint32_t t) const {
-    const auto& c = corners[t];
-    return squared_distance_to_triangle(p, c[0], c[1], c[2]);
-  }
+  double squared_distance(const Vector3& p, std::uint32_t t) const { return prepared[t].squared_distance(p); }
   Vector3 triangle_normal(std::uint32_t t) const {
     const auto& v = triangles[t];
     return normalized(cross(positions[v[1]] - positions[v[0]], positions[v[2]] - positions[v[0]]));
@@ -128,6 +126,7 @@ class Simplifier {
   // Workspace, reused so the hot loops do not allocate.
   std::vector<std::uint32_t> ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
   std::vector<Candidate> changed_;
+  std::vector<PreparedTriangle> prepared_changed_, prepared_neighbours_;
   std::vector<std::uint32_t> vertex_version_;
   struct QueueEntry {
     double squared_length;
@@ -136,19 +135,30 @@ class Simplifier {
   };
   std::priority_queue<QueueEntry> queue_;
   std::optional<simplification::TriangleGrid> grid_;
+  std::size_t grid_triangle_count_ = 0;  // alive triangles when the grid was built
 };
 
 void Simplifier::build_grid() {
-  // Cells of two mean input edges: triangles grow as the mesh coarsens, so each ends up in a
-  // handful of cells, while early on a cell holds a dozen triangles.
+  // Cells of two mean edges of the current mesh: each triangle is then in a handful of cells and
+  // a query visits a few dozen. Triangles grow as the mesh coarsens, so the grid is rebuilt each
+  // time the triangle count halves (edges are then ~1.4 times longer); the rebuilds cost
+  // O(n) in all, while a grid kept at the input's scale made late queries visit hundreds of cells.
   double length_sum = 0.0;
-  for (const auto& tri : reference_.triangles) length_sum += distance(reference_.positions[tri[0]], reference_.positions[tri[1]]);
-  const double mean_edge = reference_.triangles.empty() ? 1.0 : length_sum / static_cast<double>(reference_.triangles.size());
+  std::size_t count = 0;
+  for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+    if (!mesh_.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = mesh_.triangle(TriangleId(t));
+    length_sum += distance(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])));
+    ++count;
+  }
+  const double mean_edge = count == 0 ? 1.0 : length_sum / static_cast<double>(count);
   grid_.emplace(2.0 * std::max(mean_edge, 1e-9), mesh_.triangle_slot_count());
   for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+    if (!mesh_.is_triangle_alive(TriangleId(t))) continue;
     const auto v = mesh_.triangle(TriangleId(t));
     grid_->insert(t, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
   }
+  grid_triangle_count_ = count;
 }
 
 void Simplifier::update_grid(const std::vector<Candidate>& changed, TriangleId removed_first, TriangleId removed_second) {
@@ -167,10 +177,11 @@ void Simplifier::build_reference() {
   reference_.triangles.resize(triangle_count);
   reference_.neighbours.resize(triangle_count);
   reference_.vertex_normals.assign(vertex_count, Vector3{});
-  reference_.corners.resize(triangle_count);
+  reference_.prepared.resize(triangle_count);
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     reference_.triangles[t] = mesh_.triangle(TriangleId(t));
-    for (int i = 0; i < 3; ++i) reference_.corners[t][i] = mesh_.position(VertexId(reference_.triangles[t][i]));
+    const auto& v = reference_.triangles[t];
+    reference_.prepared[t] = PreparedTriangle(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
     const Vector3 weighted = mesh_.triangle_normal_unnormalized(TriangleId(t));
     for (int i = 0; i < 3; ++i) {
       const Corner o = mesh_.opposite(M::corner(TriangleId(t), i));
@@ -293,8 +304,8 @@ Vector3 Simplifier::project_to_reference(const Vector3& p, std::uint32_t& hint) 
   descend(p, hint, 0.0);
   // Closest point on the triangle reached: p moved along the normal when that lands inside,
   // else the nearest point of an edge.
-  const auto& corner = reference_.corners[hint];
-  const Vector3 &a = corner[0], &b = corner[1], &c = corner[2];
+  const PreparedTriangle& prepared = reference_.prepared[hint];
+  const Vector3 a = prepared.a, b = prepared.b(), c = prepared.c();
   const Vector3 n = reference_.triangle_normal(hint);
   const Vector3 in_plane = p - dot(p - a, n) * n;
   if (squared_distance_to_triangle(in_plane, a, b, c) < 1e-24) return in_plane;
@@ -402,44 +413,48 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
                                       const std::vector<std::uint32_t>& neighbours) {
   pending_samples_.clear();
   pending_targets_.clear();
+  // Each changed triangle is asked about every sample of the ball: prepare it once. The
+  // unchanged neighbours are prepared only if some sample needs them.
+  prepared_changed_.clear();
+  for (const Candidate& k : changed) prepared_changed_.emplace_back(k.points[0], k.points[1], k.points[2]);
+  prepared_neighbours_.clear();
   for (std::uint32_t t : old_triangles) {
     // Where the changed triangle that replaces t exists, it is tried first: first fit, not
     // best fit, is enough for the bound, and most samples stay where they were.
-    const Candidate* own = nullptr;
-    for (const Candidate& k : changed) {
-      if (k.triangle == t) own = &k;
+    std::size_t own = changed.size();
+    for (std::size_t i = 0; i < changed.size(); ++i) {
+      if (changed[i].triangle == t) own = i;
     }
     for (std::uint32_t s = triangle_first_sample_[t]; s != kNone; s = sample_next_[s]) {
       const Vector3& p = sample_position_[s];
-      double best = own ? squared_distance_to_triangle(p, own->points[0], own->points[1], own->points[2])
-                        : std::numeric_limits<double>::infinity();
-      std::uint32_t target = own ? own->triangle : kNone;
-      if (!(best <= epsilon_squared_)) {
-        for (const Candidate& k : changed) {
-          if (&k == own) continue;
-          const double d = squared_distance_to_triangle(p, k.points[0], k.points[1], k.points[2]);
-          if (d < best) {
-            best = d;
-            target = k.triangle;
-            if (best <= epsilon_squared_) break;
+      std::uint32_t target = kNone;
+      if (own < changed.size() && prepared_changed_[own].within(p, epsilon_squared_)) {
+        target = changed[own].triangle;
+      } else {
+        for (std::size_t i = 0; i < changed.size(); ++i) {
+          if (i != own && prepared_changed_[i].within(p, epsilon_squared_)) {
+            target = changed[i].triangle;
+            break;
           }
         }
       }
       // The unchanged neighbours only when no changed triangle is within ε: a sample stays
       // attached to the piece of surface that replaced its triangle whenever it can.
-      if (!(best <= epsilon_squared_)) {
-        for (std::uint32_t u : neighbours) {
-          const auto v = mesh_.triangle(TriangleId(u));
-          const double d = squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
-                                                        mesh_.position(VertexId(v[2])));
-          if (d < best) {
-            best = d;
-            target = u;
-            if (best <= epsilon_squared_) break;
+      if (target == kNone && !neighbours.empty()) {
+        if (prepared_neighbours_.empty()) {
+          for (std::uint32_t u : neighbours) {
+            const auto v = mesh_.triangle(TriangleId(u));
+            prepared_neighbours_.emplace_back(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
+          }
+        }
+        for (std::size_t i = 0; i < neighbours.size(); ++i) {
+          if (prepared_neighbours_[i].within(p, epsilon_squared_)) {
+            target = neighbours[i];
+            break;
           }
         }
       }
-      if (!(best <= epsilon_squared_)) {
+      if (target == kNone) {
         refuse(SimplifyRefusal::kInputEnvelope);
         return false;
       }
@@ -505,14 +520,8 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
     grid_->for_each_near(low, high, [&](std::uint32_t u) {
       if (crossing) return;
       const auto v = mesh_.triangle(TriangleId(u));
-      const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
-      const Vector3 other_low = component_min(component_min(points[0], points[1]), points[2]);
-      const Vector3 other_high = component_max(component_max(points[0], points[1]), points[2]);
-      if (other_low.x > high.x || other_low.y > high.y || other_low.z > high.z || other_high.x < low.x ||
-          other_high.y < low.y || other_high.z < low.z) {
-        return;
-      }
       if (std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+      const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
       crossing = overlap_beyond_contact(k.points, points, shared_count(k.vertices, v));
     });
     if (crossing) {
@@ -602,7 +611,10 @@ void Simplifier::collapse_pass() {
     const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
     if (vertex_version_[a.index()] != entry.version_a || vertex_version_[b.index()] != entry.version_b) continue;
     if (squared_norm(mesh_.position(a) - mesh_.position(b)) != entry.squared_length) continue;
-    if (try_collapse(c)) push_edges_around(b);
+    if (try_collapse(c)) {
+      push_edges_around(b);
+      if (2 * mesh_.triangle_count() < grid_triangle_count_) build_grid();
+    }
   }
 }
 

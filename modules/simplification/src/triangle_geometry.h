@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "anatomesh/core/vector3.h"
 
@@ -49,6 +50,85 @@ inline double squared_distance_to_triangle(const Vector3& p, const Vector3& a, c
   const double v = vb / denominator, w = vc / denominator;
   return squared_norm(p - (a + v * ab + w * ac));
 }
+
+// A triangle prepared once for many distance queries (the envelope checks ask thousands of
+// points against the same few triangles): edge vectors, the unit normal and the inverse Gram
+// matrix are computed once, so a query is a plane distance, two barycentric coordinates and, only
+// for a point projecting outside, the distances to the edges it lies beyond.
+struct PreparedTriangle {
+  Vector3 a, ab, ac, unit_normal;
+  double d00 = 0.0, d01 = 0.0, d11 = 0.0, inverse_determinant = 0.0;
+  double inverse_ab = 0.0, inverse_ac = 0.0, inverse_bc = 0.0;  // 1 / squared edge lengths
+  bool degenerate = true;
+
+  PreparedTriangle() = default;
+  PreparedTriangle(const Vector3& first, const Vector3& second, const Vector3& third)
+      : a(first), ab(second - first), ac(third - first) {
+    const Vector3 normal = cross(ab, ac);
+    const double normal_length = norm(normal);
+    d00 = dot(ab, ab);
+    d01 = dot(ab, ac);
+    d11 = dot(ac, ac);
+    const double determinant = d00 * d11 - d01 * d01;
+    const Vector3 bc = ac - ab;
+    const double bc_squared = dot(bc, bc);
+    // Relative to the edge lengths: a sliver whose Gram determinant is lost in rounding takes the
+    // general routine, which handles it through its edge regions.
+    degenerate = !(normal_length > 1e-12 * (d00 + d11)) || !(determinant > 0.0) || !(bc_squared > 0.0);
+    if (degenerate) return;
+    unit_normal = normal / normal_length;
+    inverse_determinant = 1.0 / determinant;
+    inverse_ab = 1.0 / d00;
+    inverse_ac = 1.0 / d11;
+    inverse_bc = 1.0 / bc_squared;
+  }
+
+  Vector3 b() const { return a + ab; }
+  Vector3 c() const { return a + ac; }
+
+  double squared_distance(const Vector3& p) const {
+    if (degenerate) return squared_distance_to_triangle(p, a, b(), c());
+    const Vector3 w = p - a;
+    const double height = dot(w, unit_normal);
+    return planar_part(w, height * height);
+  }
+
+  // Whether p is within sqrt(bound) of the triangle; the plane distance alone refuses most far
+  // points before any barycentric work.
+  bool within(const Vector3& p, double squared_bound) const {
+    if (degenerate) return squared_distance_to_triangle(p, a, b(), c()) <= squared_bound;
+    const Vector3 w = p - a;
+    const double height = dot(w, unit_normal);
+    const double height_squared = height * height;
+    if (height_squared > squared_bound) return false;
+    return planar_part(w, height_squared) <= squared_bound;
+  }
+
+ private:
+  double planar_part(const Vector3& w, double height_squared) const {
+    const double d20 = dot(w, ab), d21 = dot(w, ac);
+    const double v = (d11 * d20 - d01 * d21) * inverse_determinant;
+    const double t = (d00 * d21 - d01 * d20) * inverse_determinant;
+    const double u = 1.0 - v - t;
+    if (v >= 0.0 && t >= 0.0 && u >= 0.0) return height_squared;
+    // Outside: the nearest point is on an edge whose opposite barycentric coordinate is negative.
+    double best = std::numeric_limits<double>::infinity();
+    if (t < 0.0) {  // beyond edge ab
+      const double s = std::clamp(d20 * inverse_ab, 0.0, 1.0);
+      best = std::min(best, squared_norm(w - s * ab));
+    }
+    if (v < 0.0) {  // beyond edge ac
+      const double s = std::clamp(d21 * inverse_ac, 0.0, 1.0);
+      best = std::min(best, squared_norm(w - s * ac));
+    }
+    if (u < 0.0) {  // beyond edge bc
+      const Vector3 bc = ac - ab, wb = w - ab;
+      const double s = std::clamp(dot(wb, bc) * inverse_bc, 0.0, 1.0);
+      best = std::min(best, squared_norm(wb - s * bc));
+    }
+    return best;
+  }
+};
 
 // 4√3·area / Σ l²: 1 for an equilateral triangle, 0 for a flat one.
 inline double triangle_quality(const Vector3& a, const Vector3& b, const Vector3& c) {

@@ -16,11 +16,14 @@ namespace anatomesh::simplification {
 class TriangleGrid {
  public:
   TriangleGrid(double cell_size, std::uint32_t triangle_slots)
-      : inverse_cell_(1.0 / cell_size), ranges_(triangle_slots), stamp_(triangle_slots, 0) {}
+      : inverse_cell_(1.0 / cell_size), ranges_(triangle_slots), boxes_(triangle_slots), stamp_(triangle_slots, 0) {}
 
   void insert(std::uint32_t triangle, const Vector3& a, const Vector3& b, const Vector3& c) {
     Range& range = ranges_[triangle];
-    range = cells_of(component_min(component_min(a, b), c), component_max(component_max(a, b), c));
+    Box& box = boxes_[triangle];
+    box.low = component_min(component_min(a, b), c);
+    box.high = component_max(component_max(a, b), c);
+    range = cells_of(box.low, box.high);
     range.present = true;
     for_each_cell(range, [&](std::uint64_t key) { cells_[key].push_back(triangle); });
   }
@@ -43,7 +46,8 @@ class TriangleGrid {
     range.present = false;
   }
 
-  // Calls f(triangle) once for every triangle whose cells meet the box [low, high].
+  // Calls f(triangle) once for every triangle whose bounding box meets the box [low, high]
+  // (the boxes are stored here, so the caller reads no positions for the many that do not).
   template <class Function>
   void for_each_near(const Vector3& low, const Vector3& high, Function&& f) {
     ++generation_;
@@ -54,12 +58,20 @@ class TriangleGrid {
       for (std::uint32_t triangle : found->second) {
         if (stamp_[triangle] == generation_) continue;
         stamp_[triangle] = generation_;
+        const Box& box = boxes_[triangle];
+        if (box.low.x > high.x || box.low.y > high.y || box.low.z > high.z || box.high.x < low.x || box.high.y < low.y ||
+            box.high.z < low.z) {
+          continue;
+        }
         f(triangle);
       }
     });
   }
 
  private:
+  struct Box {
+    Vector3 low, high;
+  };
   struct Range {
     std::array<std::int32_t, 3> low{}, high{};
     bool present = false;
@@ -91,6 +103,7 @@ class TriangleGrid {
 
   double inverse_cell_;
   std::vector<Range> ranges_;
+  std::vector<Box> boxes_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t generation_ = 0;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
