@@ -418,6 +418,32 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
   prepared_changed_.clear();
   for (const Candidate& k : changed) prepared_changed_.emplace_back(k.points[0], k.points[1], k.points[2]);
   prepared_neighbours_.clear();
+  // The head of each list first: it is the sample that refused the last attempt here, if any.
+  for (std::uint32_t t : old_triangles) {
+    const std::uint32_t head = triangle_first_sample_[t];
+    if (head == kNone) continue;
+    bool covered = false;
+    for (const PreparedTriangle& k : prepared_changed_) {
+      if (k.within(sample_position_[head], epsilon_squared_)) {
+        covered = true;
+        break;
+      }
+    }
+    if (!covered) {
+      for (std::uint32_t u : neighbours) {
+        const auto v = mesh_.triangle(TriangleId(u));
+        if (squared_distance_to_triangle(sample_position_[head], mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                         mesh_.position(VertexId(v[2]))) <= epsilon_squared_) {
+          covered = true;
+          break;
+        }
+      }
+    }
+    if (!covered) {
+      refuse(SimplifyRefusal::kInputEnvelope);
+      return false;
+    }
+  }
   for (std::uint32_t t : old_triangles) {
     // Where the changed triangle that replaces t exists, it is tried first: first fit, not
     // best fit, is enough for the bound, and most samples stay where they were.
@@ -425,7 +451,7 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
     for (std::size_t i = 0; i < changed.size(); ++i) {
       if (changed[i].triangle == t) own = i;
     }
-    for (std::uint32_t s = triangle_first_sample_[t]; s != kNone; s = sample_next_[s]) {
+    for (std::uint32_t s = triangle_first_sample_[t], previous = kNone; s != kNone; previous = s, s = sample_next_[s]) {
       const Vector3& p = sample_position_[s];
       std::uint32_t target = kNone;
       if (own < changed.size() && prepared_changed_[own].within(p, epsilon_squared_)) {
@@ -455,6 +481,15 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
         }
       }
       if (target == kNone) {
+        // Most attempts are refused here, by a few samples far from the new triangles, and the
+        // same region is tried again after each nearby change: the refusing sample moves to the
+        // front of its list so that the next attempt meets it first. Order within a list does
+        // not change which triangle a sample belongs to.
+        if (previous != kNone) {
+          sample_next_[previous] = sample_next_[s];
+          sample_next_[s] = triangle_first_sample_[t];
+          triangle_first_sample_[t] = s;
+        }
         refuse(SimplifyRefusal::kInputEnvelope);
         return false;
       }
