@@ -1,1 +1,1 @@
-anatomesh_add_test(smoothing_tests SOURCES taubin_smoothing_test.cpp LIBRARIES anatomesh_smoothing)
+anatomesh_add_test(smoothing_tests SOURCES taubin_smoothing_test.cpp LIBRARIES anatomesh_smoothing anatomesh_extraction anatomesh_image_io anatomesh_verification)

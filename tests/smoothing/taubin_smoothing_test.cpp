@@ -5,6 +5,9 @@
 #include <random>
 
 #include "anatomesh/core/error.h"
+#include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/image_io/image_io.h"
+#include "anatomesh/verification/self_intersection.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "test_support.h"
 
@@ -74,6 +77,30 @@ TEST(TaubinSmoothing, RejectsShrinkingParameters) {
 
 TEST(TaubinSmoothing, EnclosedVolumeOfCube) {
   EXPECT_NEAR(enclosed_volume(testing::make_cube(2.0)), 8.0, 1e-12);
+}
+
+// The MNI brain template's iso-surface has narrow sulci: 50 Taubin iterations make three pairs
+// of triangles cross there (measured). With the guard on, those vertices go back and the result
+// is free of crossings, like its input; the rest of the surface is smoothed as before.
+TEST(TaubinSmoothing, PutsBackVerticesWhereTheSmoothedBrainCrossesItself) {
+  const auto path = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/volumes/vtkdata_avg152T1_RL_nifti.nii.gz is absent";
+  const SurfaceMesh input = extract_surface(read_image(path), {.threshold = 80.0, .largest_component = true});
+  ASSERT_EQ(find_self_intersections(input).intersecting_pair_count, 0u);
+
+  SurfaceMesh unguarded = input;
+  const SmoothingReport unguarded_report = smooth_taubin(unguarded, {.prevent_self_intersections = false});
+  const std::size_t crossings_without_guard = find_self_intersections(unguarded).intersecting_pair_count;
+  EXPECT_GT(crossings_without_guard, 0u) << "the case no longer exercises the guard";
+
+  SurfaceMesh guarded = input;
+  const SmoothingReport report = smooth_taubin(guarded, {});
+  EXPECT_EQ(find_self_intersections(guarded).intersecting_pair_count, 0u);
+  EXPECT_EQ(report.self_intersecting_pairs_after, 0u);
+  EXPECT_GT(report.reverted_vertex_count, 0u);
+  EXPECT_LT(report.reverted_vertex_count, input.vertex_count() / 1000);  // a local repair
+  EXPECT_NEAR(report.roughness_after_deg, unguarded_report.roughness_after_deg, 0.1);
+  EXPECT_LT(std::abs(report.volume_change_percent), 1.0);
 }
 
 }  // namespace

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
+#include "anatomesh/verification/self_intersection.h"
 
 namespace anatomesh {
 namespace {
@@ -163,6 +165,48 @@ double mean_dihedral_deviation_deg(const SurfaceMesh& mesh) {
   return edge_count ? std::sqrt(angle_sum / edge_count) * 180.0 / std::acos(-1.0) : 0.0;
 }
 
+namespace {
+
+// Puts the vertices of crossing triangles back to their input positions, growing the set by one
+// ring per round while crossings remain; stops when a round has nothing new to revert (what is
+// left crossed in the input already). Returns the number of reverted vertices.
+std::size_t revert_crossings(SurfaceMesh& mesh, const Rings& rings, const std::vector<Vector3>& original, std::size_t& remaining) {
+  std::vector<char> reverted(original.size(), 0);
+  std::size_t reverted_count = 0;
+  for (int round = 0; round < 64; ++round) {
+    const SelfIntersectionReport crossings = find_self_intersections(mesh, std::numeric_limits<std::size_t>::max());
+    remaining = crossings.intersecting_pair_count;
+    if (remaining == 0) break;
+    std::vector<std::uint32_t> to_revert;
+    for (const auto& [first, second] : crossings.pairs) {
+      for (std::uint32_t t : {first, second}) {
+        for (std::uint32_t v : mesh.triangle(TriangleId(t))) {
+          if (!reverted[v]) {
+            to_revert.push_back(v);
+          } else {
+            // Already back and still crossing: its smoothed neighbours are the cause.
+            for (std::uint32_t i = rings.start[v]; i < rings.start[v + 1]; ++i) {
+              if (!reverted[rings.neighbour[i]]) to_revert.push_back(rings.neighbour[i]);
+            }
+          }
+        }
+      }
+    }
+    std::size_t newly = 0;
+    for (std::uint32_t v : to_revert) {
+      if (reverted[v]) continue;
+      reverted[v] = 1;
+      mesh.set_position(VertexId(v), original[v]);
+      ++newly;
+    }
+    reverted_count += newly;
+    if (newly == 0) break;
+  }
+  return reverted_count;
+}
+
+}  // namespace
+
 SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options, const Logger& logger) {
   if (options.iterations < 0) throw Error("smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
   if (!(options.lambda > 0.0 && options.lambda < 1.0)) {
@@ -202,6 +246,21 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
     report.max_displacement_mm = std::max(report.max_displacement_mm, moved);
     displacement_sum += moved;
     mesh.set_position(VertexId(v), current[v]);
+  }
+  if (options.prevent_self_intersections) {
+    report.reverted_vertex_count = revert_crossings(mesh, rings, original, report.self_intersecting_pairs_after);
+    if (report.reverted_vertex_count > 0) {
+      logger.info("smooth: put " + std::to_string(report.reverted_vertex_count) +
+                  " vertices back to their input positions where the smoothed surface crossed itself");
+      report.max_displacement_mm = 0.0;
+      displacement_sum = 0.0;
+      for (std::uint32_t v = 0; v < current.size(); ++v) {
+        if (!mesh.is_vertex_alive(VertexId(v))) continue;
+        const double moved = distance(mesh.position(VertexId(v)), original[v]);
+        report.max_displacement_mm = std::max(report.max_displacement_mm, moved);
+        displacement_sum += moved;
+      }
+    }
   }
   if (mesh.vertex_count() > 0) report.mean_displacement_mm = displacement_sum / mesh.vertex_count();
   report.volume_after_mm3 = enclosed_volume(mesh);

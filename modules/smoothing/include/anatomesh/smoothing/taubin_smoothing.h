@@ -26,6 +26,10 @@ struct SmoothingOptions {
   // along their line like ridge vertices. Line ends and junctions never move.
   bool keep_boundaries = true;
   bool keep_label_interfaces = true;
+  // Smoothing can fold a thin sheet or close a narrow gap (brain sulci): where the smoothed
+  // surface self-intersects, the vertices of the crossing triangles (then their rings, round by
+  // round) go back to their input positions until no crossing is left that the input did not have.
+  bool prevent_self_intersections = true;
 };
 
 struct SmoothingReport {
@@ -43,6 +47,8 @@ struct SmoothingReport {
   // as smoothing spreads curvature evenly over a round object).
   double roughness_before_deg = 0.0;
   double roughness_after_deg = 0.0;
+  std::size_t reverted_vertex_count = 0;            // vertices put back to stop a crossing
+  std::size_t self_intersecting_pairs_after = 0;    // crossings left (only those of the input)
   double seconds = 0.0;
 };
 
