@@ -2,8 +2,10 @@
 // mesh, ε, time, and the two-sided Hausdorff distance measured independently.
 // Usage: simplify_table RELATIVE_EPSILON FILE...   (an image FILE is first turned into the
 // surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does).
-// MEASURE=0 in the environment skips the Hausdorff measurement (for profiling the simplifier).
+// MEASURE=0 in the environment skips the Hausdorff measurement (for profiling the simplifier);
+// SAVE=DIR writes each result to DIR/<argument index>.ply; DIAGNOSE=1 prints crossing triangles.
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 
@@ -13,6 +15,8 @@
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/simplification/simplify.h"
 #include "anatomesh/verification/hausdorff.h"
+#include "anatomesh/verification/quality.h"
+#include "anatomesh/verification/self_intersection.h"
 
 int main(int argc, char** argv) {
   using namespace anatomesh;
@@ -21,7 +25,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double relative = std::atof(argv[1]);
-  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | measured Hausdorff (mm) | refusals (top) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | measured Hausdorff (mm) | min quality | min angle (deg) | self-intersections | refusals (top) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 2; i < argc; ++i) {
     try {
       const std::string name = argv[i];
@@ -47,10 +51,40 @@ int main(int argc, char** argv) {
       }
       const bool measure = !(std::getenv("MEASURE") && std::string(std::getenv("MEASURE")) == "0");
       const HausdorffReport measured = measure ? measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm}) : HausdorffReport{};
-      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %.4g (%.3f eps; out %.3f in %.3f) | %s %zu |\n", argv[i], np, ne,
+      if (const char* save = std::getenv("SAVE")) write_surface(mesh, std::string(save) + "/" + std::to_string(i) + ".ply");
+      const TriangleQualityReport quality = measure_triangle_quality(mesh);
+      const SelfIntersectionReport crossing_report = measure ? find_self_intersections(mesh, 20) : SelfIntersectionReport{};
+      const std::size_t crossings = crossing_report.intersecting_pair_count;
+      if (std::getenv("DIAGNOSE")) {
+        std::size_t bad = 0, bad_on_features = 0;
+        for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+          if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+          const auto v = mesh.triangle(TriangleId(t));
+          const Vector3 a = mesh.position(VertexId(v[0])), b = mesh.position(VertexId(v[1])), c = mesh.position(VertexId(v[2]));
+          const double q = 4.0 * std::sqrt(3.0) * 0.5 * norm(cross(b - a, c - a)) / (squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c));
+          if (q >= 0.1) continue;
+          ++bad;
+          int feature_vertices = 0;
+          for (int k = 0; k < 3; ++k) feature_vertices += (mesh.vertex_tags(VertexId(v[k])) & (kVertexRidge | kVertexCorner | kVertexNonManifold | kVertexBoundary)) != 0;
+          bad_on_features += feature_vertices >= 2;
+        }
+        std::fprintf(stderr, "triangles below quality 0.1: %zu, with two or more feature vertices: %zu\n", bad, bad_on_features);
+        for (auto [first, second] : crossing_report.pairs) {
+          for (std::uint32_t t : {first, second}) {
+            const auto v = mesh.triangle(TriangleId(t));
+            std::fprintf(stderr, "T %u", t);
+            for (int k = 0; k < 3; ++k) {
+              const Vector3 p = mesh.position(VertexId(v[k]));
+              std::fprintf(stderr, " %u %.17g %.17g %.17g", v[k], p.x, p.y, p.z);
+            }
+            std::fprintf(stderr, "\n");
+          }
+        }
+      }
+      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %.4g (%.3f eps; out %.3f in %.3f) | %.3f | %.2f | %zu | %s %zu |\n", argv[i], np, ne,
                   report.hausdorff_mm, report.output_vertex_count, report.output_triangle_count, report.seconds, measured.max_mm,
                   measured.max_mm / report.hausdorff_mm, measured.from_first_max_mm / report.hausdorff_mm,
-                  measured.from_second_max_mm / report.hausdorff_mm,
+                  measured.from_second_max_mm / report.hausdorff_mm, quality.min_quality, quality.min_angle_deg, crossings,
                   std::string(simplify_refusal_name(static_cast<SimplifyRefusal>(top))).c_str(), report.refusal_counts[top]);
     } catch (const std::exception& error) {
       std::printf("| %s | failed: %s |\n", argv[i], error.what());

@@ -84,6 +84,7 @@ class Simplifier {
 
   void collapse_pass();
   void flip_pass();
+  void repair_pass(double quality_floor);
   void relocation_pass();
 
   std::size_t collapses = 0, flips = 0, relocations = 0;
@@ -113,6 +114,7 @@ class Simplifier {
   Candidate make_candidate(TriangleId t, VertexId moved, const Vector3& moved_to, VertexId replaced = VertexId::invalid()) const;
   void gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const;
   bool try_collapse(Corner c);
+  bool try_flip(Corner c, double required_gain);
   void push_edges_around(VertexId v);
 
   SurfaceMesh& mesh_;
@@ -517,9 +519,33 @@ void Simplifier::commit_samples() {
 
 // Triangles that share vertices touch there; shrinking both a little toward their centroids
 // separates a mere contact from a real overlap (a fan folding over itself, a fin folded back
-// over a shared edge), which the separating-axis test then sees.
-bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const Vector3* second, int shared_vertices) {
+// over a shared edge), which the separating-axis test then sees. Shrinking also separates a
+// contact along a line that starts at a shared vertex (two fans of a non-manifold vertex of a
+// voxel surface, one lying on the other's plane), so triangles with one shared vertex are also
+// tested exactly: they meet beyond it exactly when the edge opposite it in one triangle meets
+// the other triangle (the intersection is convex and contains the shared vertex, so its far end
+// lies on an opposite edge).
+bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const std::array<std::uint32_t, 3>& first_vertices,
+                            const Vector3* second, const std::uint32_t* second_vertices) {
+  int shared_vertices = 0, first_shared = -1, second_shared = -1;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (first_vertices[i] == second_vertices[j]) {
+        ++shared_vertices;
+        first_shared = i;
+        second_shared = j;
+      }
+    }
+  }
   if (shared_vertices == 0) return triangles_overlap(first.data(), second);
+  if (shared_vertices == 1) {
+    const Vector3 &p = first[(first_shared + 1) % 3], &q = first[(first_shared + 2) % 3];
+    const Vector3 &r = second[(second_shared + 1) % 3], &s = second[(second_shared + 2) % 3];
+    if (simplification::segment_meets_triangle(p, q, second[0], second[1], second[2]) ||
+        simplification::segment_meets_triangle(r, s, first[0], first[1], first[2])) {
+      return true;
+    }
+  }
   constexpr double kShrink = 1e-4;
   const Vector3 first_centre = (first[0] + first[1] + first[2]) / 3.0;
   const Vector3 second_centre = (second[0] + second[1] + second[2]) / 3.0;
@@ -532,19 +558,12 @@ bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const Vector3* 
 }
 
 bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded) {
-  const auto shared_count = [](const std::array<std::uint32_t, 3>& x, const TriangleVertices& y) {
-    int shared = 0;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) shared += x[i] == y[j];
-    }
-    return shared;
-  };
   for (std::size_t index = 0; index < changed.size(); ++index) {
     const Candidate& k = changed[index];
     // The changed triangles among themselves: a fan must not fold over itself.
     for (std::size_t other = index + 1; other < changed.size(); ++other) {
       const Candidate& m = changed[other];
-      if (overlap_beyond_contact(k.points, m.points.data(), shared_count(k.vertices, m.vertices))) {
+      if (overlap_beyond_contact(k.points, k.vertices, m.points.data(), m.vertices.data())) {
         refuse(SimplifyRefusal::kSelfIntersection);
         return false;
       }
@@ -557,7 +576,7 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
       const auto v = mesh_.triangle(TriangleId(u));
       if (std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
       const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
-      crossing = overlap_beyond_contact(k.points, points, shared_count(k.vertices, v));
+      crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
     });
     if (crossing) {
       refuse(SimplifyRefusal::kSelfIntersection);
@@ -658,29 +677,66 @@ void Simplifier::flip_pass() {
     const Corner corner(c);
     if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
     const Corner o = mesh_.opposite(corner);
-    if (!o.valid() || o.index() < c || (mesh_.edge_tags(corner) & kFeatureEdgeTags)) continue;
-    if (check_flip(mesh_, corner) != TopologyRefusal::kNone) continue;
+    if (!o.valid() || o.index() < c) continue;
+    // Flip only for a clear gain, so flips cannot cycle.
+    try_flip(corner, 1.05);
+  }
+}
+
+bool Simplifier::try_flip(Corner corner, double required_gain) {
+  {
+    const Corner o = mesh_.opposite(corner);
+    if (!o.valid() || (mesh_.edge_tags(corner) & kFeatureEdgeTags)) return false;
+    if (check_flip(mesh_, corner) != TopologyRefusal::kNone) return false;
     const VertexId x0 = mesh_.vertex(corner), x1 = mesh_.vertex(o);
     const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
     const Vector3 &p0 = mesh_.position(x0), &p1 = mesh_.position(x1), &pa = mesh_.position(a), &pb = mesh_.position(b);
     const double before = std::min(triangle_quality(p0, pa, pb), triangle_quality(p1, pb, pa));
     const double after = std::min(triangle_quality(p0, pa, p1), triangle_quality(p1, pb, p0));
-    // Flip only for a clear gain, so flips cannot cycle.
-    if (!(after > 1.05 * before)) continue;
+    if (!(after > required_gain * before)) return false;
     changed_.clear();
     const TriangleId t0 = M::triangle_of(corner), t1 = M::triangle_of(o);
     changed_.push_back({t0.index(), {x0.index(), a.index(), x1.index()}, {p0, pa, p1}});
     changed_.push_back({t1.index(), {x1.index(), b.index(), x0.index()}, {p1, pb, p0}});
-    if (!check_shapes(changed_, before)) continue;
+    if (!check_shapes(changed_, before)) return false;
     old_triangles_ = {t0.index(), t1.index()};
     neighbour_triangles_.clear();
-    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_) || !check_surface_envelope(changed_)) continue;
-    if (!check_self_intersection(changed_, old_triangles_)) continue;
+    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_) || !check_surface_envelope(changed_)) return false;
+    if (!check_self_intersection(changed_, old_triangles_)) return false;
     commit_samples();
     update_grid(changed_, TriangleId::invalid(), TriangleId::invalid());
     flip_edge(mesh_, corner);
     ++flips;
     for (VertexId v : {x0, x1, a, b}) ++vertex_version_[v.index()];
+  }
+  return true;
+}
+
+void Simplifier::repair_pass(double quality_floor) {
+  // Triangles below the floor that the passes left (on feature lines, or where the cone and the
+  // envelope refused the ordinary moves): every flip that raises the local minimum and every
+  // collapse of one of their edges, in both directions, under all the usual checks.
+  for (int round = 0; round < 3; ++round) {
+    bool changed_any = false;
+    for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+      if (!mesh_.is_triangle_alive(TriangleId(t))) continue;
+      const auto v = mesh_.triangle(TriangleId(t));
+      if (triangle_quality(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))) >= quality_floor) {
+        continue;
+      }
+      bool repaired = false;
+      for (int i = 0; i < 3 && !repaired; ++i) repaired = try_flip(M::corner(TriangleId(t), i), 1.0);
+      for (int i = 0; i < 3 && !repaired; ++i) {
+        const Corner c = M::corner(TriangleId(t), i);
+        if (try_collapse(c)) {
+          repaired = true;
+        } else if (const Corner o = mesh_.opposite(c); o.valid() && try_collapse(o)) {
+          repaired = true;
+        }
+      }
+      changed_any = changed_any || repaired;
+    }
+    if (!changed_any) break;
   }
 }
 
@@ -789,6 +845,8 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
     logger.debug("simplify: pass " + std::to_string(pass + 1) + ", " + std::to_string(mesh.triangle_count()) + " triangles");
     if (simplifier.collapses + simplifier.flips + simplifier.relocations == before) break;
   }
+  // The quality the geometric-mesh issue asks of every triangle: 4√3·area/Σl² ≥ 0.1.
+  simplifier.repair_pass(0.1);
   mesh.compact();
   report.output_vertex_count = mesh.vertex_count();
   report.output_triangle_count = mesh.triangle_count();

@@ -130,6 +130,50 @@ struct PreparedTriangle {
   }
 };
 
+// Sign of the volume of (a, b, c, d): exact where the products are (coordinates on a voxel
+// lattice, the degenerate cases of marching-cubes surfaces), a floating-point sign elsewhere.
+inline double orientation(const Vector3& a, const Vector3& b, const Vector3& c, const Vector3& d) {
+  return dot(cross(b - a, c - a), d - a);
+}
+
+// Whether the closed segment pq meets the closed triangle abc, touching included.
+inline bool segment_meets_triangle(const Vector3& p, const Vector3& q, const Vector3& a, const Vector3& b, const Vector3& c) {
+  const double op = orientation(a, b, c, p), oq = orientation(a, b, c, q);
+  if ((op > 0.0 && oq > 0.0) || (op < 0.0 && oq < 0.0)) return false;
+  if (op == 0.0 && oq == 0.0) {
+    // In the triangle's plane: drop the axis of the normal's largest component and decide in 2D.
+    const Vector3 normal = cross(b - a, c - a);
+    const int drop = std::abs(normal.x) >= std::abs(normal.y) && std::abs(normal.x) >= std::abs(normal.z) ? 0
+                     : std::abs(normal.y) >= std::abs(normal.z)                                         ? 1
+                                                                                                       : 2;
+    const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+    const auto orient2 = [&](const Vector3& x, const Vector3& y, const Vector3& z) {
+      return (y[u] - x[u]) * (z[v] - x[v]) - (y[v] - x[v]) * (z[u] - x[u]);
+    };
+    const auto inside = [&](const Vector3& x) {
+      const double s0 = orient2(a, b, x), s1 = orient2(b, c, x), s2 = orient2(c, a, x);
+      return (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0);
+    };
+    if (inside(p) || inside(q)) return true;
+    const auto segments_meet = [&](const Vector3& s, const Vector3& e) {
+      const double d0 = orient2(p, q, s), d1 = orient2(p, q, e);
+      if (d0 == 0.0 && d1 == 0.0) {
+        // Collinear: they meet when their extents along the line overlap.
+        const int axis = std::abs(q[u] - p[u]) + std::abs(e[u] - s[u]) >= std::abs(q[v] - p[v]) + std::abs(e[v] - s[v]) ? u : v;
+        return std::max(std::min(p[axis], q[axis]), std::min(s[axis], e[axis])) <=
+               std::min(std::max(p[axis], q[axis]), std::max(s[axis], e[axis]));
+      }
+      const double d2 = orient2(s, e, p), d3 = orient2(s, e, q);
+      return ((d0 >= 0.0 && d1 <= 0.0) || (d0 <= 0.0 && d1 >= 0.0)) && ((d2 >= 0.0 && d3 <= 0.0) || (d2 <= 0.0 && d3 >= 0.0));
+    };
+    return segments_meet(a, b) || segments_meet(b, c) || segments_meet(c, a);
+  }
+  // The segment reaches the plane: it meets the triangle when the line pq passes inside or on
+  // the triangle's edges (the three orientations about pq agree in sign or vanish).
+  const double s0 = orientation(p, q, a, b), s1 = orientation(p, q, b, c), s2 = orientation(p, q, c, a);
+  return (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0);
+}
+
 // 4√3·area / Σ l²: 1 for an equilateral triangle, 0 for a flat one.
 inline double triangle_quality(const Vector3& a, const Vector3& b, const Vector3& c) {
   const double sum = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
