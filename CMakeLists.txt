@@ -40,7 +40,7 @@ find_package(fmt REQUIRED)
 
 # Stages, in data-flow order; every one depends only on core and stages above it.
 set(ANATOMESH_MODULES
-  core mesh_io image_io extraction features smoothing verification simplification
+  core mesh_io image_io extraction contours reconstruction features smoothing verification simplification
   metric support remeshing volume)
 # Developers may leave modules out of a build tree while they are being rewritten.
 set(ANATOMESH_SKIP_MODULES "" CACHE STRING "Modules not to configure (semicolon list)")

@@ -1,3 +1,11 @@
 # Benchmarks: programs that print tables of measured figures (never asserted in tests).
 add_executable(simplify_table simplify_table.cpp)
 target_link_libraries(simplify_table PRIVATE anatomesh_simplification anatomesh_verification anatomesh_mesh_io anatomesh_extraction anatomesh_image_io anatomesh_smoothing anatomesh_warnings)
+add_executable(metric_bench metric_bench.cpp)
+target_link_libraries(metric_bench PRIVATE anatomesh_metric anatomesh_features anatomesh_mesh_io anatomesh_extraction anatomesh_image_io anatomesh_smoothing anatomesh_warnings)
+add_executable(reconstruct_bench reconstruct_bench.cpp)
+target_link_libraries(reconstruct_bench PRIVATE anatomesh_reconstruction anatomesh_verification anatomesh_mesh_io anatomesh_warnings)
+add_executable(support_bench support_bench.cpp)
+target_link_libraries(support_bench PRIVATE anatomesh_support anatomesh_features anatomesh_mesh_io anatomesh_warnings)
+add_executable(volume_bench volume_bench.cpp)
+target_link_libraries(volume_bench PRIVATE anatomesh_volume anatomesh_verification anatomesh_mesh_io anatomesh_warnings)

@@ -13,6 +13,9 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
+  # Independent readers the volume tests open our outputs with: OpenFOAM's checkMesh (polyMesh),
+  # gmsh (.msh), meshio (.vtu, .mesh).  Measured: 15 s, 67 MB for openfoam + python3-meshio.
+  openfoam gmsh python3-meshio
 )
 
 missing=()

@@ -4,7 +4,8 @@
 # shadow VTK's. The same file registers the IO factories (without it reading fails at
 # run time with "no registered IO factories").
 find_package(ITK 5.2 REQUIRED COMPONENTS
-  ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIONRRD ITKIOGDCM ITKIOVTK ITKImageIntensity)
+  ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta ITKIONRRD ITKIOGDCM ITKIOVTK ITKImageIntensity
+  ITKIOPNG ITKIOTIFF ITKIOJPEG ITKIOBMP)
 include(${ITK_USE_FILE})
 find_package(ZLIB REQUIRED)
 
@@ -13,7 +14,8 @@ add_library(anatomesh_image_io
   src/dicom_series.cpp
   src/legacy_vtk.cpp
   src/image_io_support.cpp
-  src/meta_compressed.cpp)
+  src/meta_compressed.cpp
+  src/slice_stack.cpp)
 target_include_directories(anatomesh_image_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # GDCM's own headers (gdcm::Trace, to keep it quiet) come with ITK's GDCM module.
 target_include_directories(anatomesh_image_io SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})

@@ -1,5 +1,5 @@
 # Mesh file formats: surfaces (STL, OBJ, PLY, OFF, VTP/VTK, Medit), volumes (VTU, Medit, Gmsh
-# MSH 4.1) and Medit .sol solutions.  VTK is confined to src/vtk_io.cpp and linked PRIVATE.
+# MSH 4.1, OpenFOAM polyMesh) and Medit .sol solutions.  VTK is confined to src/vtk_io.cpp and linked PRIVATE.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy IOGeometry IOPLY)
 
 add_library(anatomesh_mesh_io
@@ -13,6 +13,8 @@ add_library(anatomesh_mesh_io
   src/ply_io.cpp
   src/medit_io.cpp
   src/gmsh_io.cpp
+  src/openfoam_io.cpp
+  src/preflight_io.cpp
   src/vtk_io.cpp)
 target_include_directories(anatomesh_mesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(anatomesh_mesh_io

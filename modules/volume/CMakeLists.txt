@@ -14,7 +14,10 @@ endif()
 add_library(anatomesh_volume
   src/tetrahedralize.cpp
   src/region_labels.cpp
-  src/tetgen_process.cpp)
+  src/tetgen_process.cpp
+  src/size_field.cpp
+  src/cap_open_ends.cpp
+  src/sliver_repair.cpp)
 target_include_directories(anatomesh_volume PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(anatomesh_volume
   PUBLIC anatomesh_core anatomesh_verification  # VolumeReport holds a TetQualityReport

@@ -21,6 +21,8 @@
 #include "anatomesh/pipeline/label_boundary_distance.h"
 #include "anatomesh/pipeline/report.h"
 #include "anatomesh/pipeline/runner.h"
+#include "anatomesh/pipeline/slice_input.h"
+#include "anatomesh/reconstruction/point_cloud.h"
 
 namespace {
 
@@ -226,10 +228,27 @@ int main(int argc, char** argv) {
   std::string surface_input;
   std::string surface_output;
   std::optional<std::string> surface_report;
-  surface->add_option("IMAGE", surface_input, "Input image or DICOM folder")->required();
+  surface->add_option("IMAGE", surface_input,
+                      "Input image, DICOM folder, slice stack (folder, pattern such as ct%03d.png, NRRD header) or "
+                      "contour file (.contours, or .vtp with --input-kind contours)")->required();
+  std::optional<std::string> surface_input_kind;
+  surface->add_option("--input-kind", surface_input_kind, "How to read IMAGE (default auto)")
+      ->type_name("auto|image|slices|contours");
   surface->add_option("-o,--output", surface_output, "Output surface (.vtp, .stl, .obj, .ply, .off, .vtk, .mesh)")->required();
   surface->add_option("--report", surface_report, "Also write the stage report as JSON");
   SectionFlags surface_flags(*surface, "surface");
+  SectionFlags surface_slice_flags(*surface, "slices");
+  SectionFlags surface_contour_flags(*surface, "contours");
+
+  // reconstruct
+  auto* reconstruct = app.add_subcommand("reconstruct", "Reconstruct a surface from a point cloud (.ply without faces, .xyz, .pts, .off)");
+  std::string reconstruct_input;
+  std::string reconstruct_output;
+  std::optional<std::string> reconstruct_report;
+  reconstruct->add_option("POINTS", reconstruct_input, "Input point cloud")->required();
+  reconstruct->add_option("-o,--output", reconstruct_output, "Output surface (.vtp, .stl, .obj, .ply, .off, .vtk, .mesh)")->required();
+  reconstruct->add_option("--report", reconstruct_report, "Also write the stage report as JSON");
+  SectionFlags reconstruct_flags(*reconstruct, "reconstruct");
 
   // smooth
   auto* smooth = app.add_subcommand("smooth", "Taubin lambda|mu smoothing of a surface (non-shrinking)");
@@ -251,6 +270,19 @@ int main(int argc, char** argv) {
   simplify_command->add_option("--report", simplify_report, "Also write the stage report as JSON");
   SectionFlags simplify_flags(*simplify_command, "simplify");
 
+  // metric
+  auto* metric_command = app.add_subcommand("metric", "Geometric metric of a surface (sizes from curvature within a Hausdorff tolerance) as a Medit .sol");
+  std::string metric_input;
+  std::string metric_output;
+  std::optional<std::string> metric_mesh_output;
+  std::optional<std::string> metric_report;
+  metric_command->add_option("IN", metric_input, "Input surface")->required();
+  metric_command->add_option("-o,--output", metric_output, "Output .sol (type 1 sizes, or type 3 tensors with --anisotropic)")->required();
+  metric_command->add_option("--mesh-output", metric_mesh_output,
+                             "Also write the surface the .sol belongs to (e.g. OUT.mesh, for MMG); needed when IN has unreferenced vertices");
+  metric_command->add_option("--report", metric_report, "Also write the stage report as JSON");
+  SectionFlags metric_flags(*metric_command, "metric");
+
   // volume
   auto* volume = app.add_subcommand("volume", "Fill a closed surface with tetrahedra (TetGen, surface kept)");
   std::string volume_input;
@@ -259,6 +291,9 @@ int main(int argc, char** argv) {
   volume->add_option("IN", volume_input, "Input closed surface")->required();
   volume->add_option("-o,--output", volume_output, "Output volume mesh (.vtu, .msh, .mesh)")->required();
   volume->add_option("--report", volume_report, "Also write the stage report as JSON");
+  std::optional<std::string> volume_openfoam;
+  volume->add_option("--openfoam", volume_openfoam,
+                     "Also write an OpenFOAM case folder here (constant/polyMesh: a patch per face id, a cellZone per region)");
   SectionFlags volume_flags(*volume, "volume");
 
   // info
@@ -310,10 +345,26 @@ int main(int argc, char** argv) {
     }
     if (*surface) {
       surface_flags.apply(config);
+      surface_slice_flags.apply(config);
+      surface_contour_flags.apply(config);
+      if (surface_input_kind) {
+        const KeyDescriptor& key = *find_key("", "input_kind");
+        config.set(key, parse_scalar_text(key, {*surface_input_kind}, "command line"), true);
+      }
       finalize_case(config, "command line");
-      const Image image = read_image(surface_input);
+      // A slice stack or contour file becomes a volume and its inside first; then as for an image.
+      const SliceInputKind slice_kind = slice_input_kind(config.get_string("input_kind"), surface_input);
+      Image image;
+      ExtractionOptions options;
+      if (slice_kind != SliceInputKind::kNone) {
+        SliceInput prepared = read_slice_input(config, slice_kind, surface_input);
+        image = std::move(prepared.image);
+        options = std::move(prepared.inside);
+      } else {
+        image = read_image(surface_input);
+        options = extraction_options(config, image);
+      }
       ExtractionReport extraction;
-      const ExtractionOptions options = extraction_options(config, image);
       const SurfaceMesh mesh = extract_surface(image, options, &extraction, logger);
       nlohmann::json report{{"extraction", to_json(extraction)}, {"checks", surface_checks_json(mesh)}};
       const LabelBoundaryDistance distance = measure_label_boundary_distance(mesh, image, options);
@@ -327,6 +378,22 @@ int main(int argc, char** argv) {
       }
       write_surface(mesh, surface_output);
       print_surface_summary(surface_output, report["checks"]);
+      return 0;
+    }
+    if (*reconstruct) {
+      config.set(*find_key("", "input"), reconstruct_input, true);
+      reconstruct_flags.apply(config);
+      finalize_case(config, "command line");
+      SurfaceMesh mesh;
+      const nlohmann::json report = run_reconstruct_stage(mesh, read_point_cloud(reconstruct_input), config, logger);
+      write_report_file(reconstruct_report, report);
+      write_surface(mesh, reconstruct_output);
+      const auto& reconstruction = report["reconstruction"];
+      std::cout << reconstruct_output << ": " << reconstruction["method"].get<std::string>() << " from "
+                << reconstruction["points_used"] << " of " << reconstruction["input_points"] << " points ("
+                << reconstruction["outliers_removed"] << " outliers), " << reconstruction["hole_count"] << " hole(s), "
+                << reconstruction["holes_filled"] << " filled\n";
+      print_surface_summary(reconstruct_output, report["checks"]);
       return 0;
     }
     if (*smooth) {
@@ -364,17 +431,65 @@ int main(int argc, char** argv) {
       print_surface_summary(simplify_output, report["checks"]);
       return 0;
     }
+    if (*metric_command) {
+      config.set(*find_key("", "input"), metric_input, true);
+      metric_flags.apply(config);
+      finalize_case(config, "command line");
+      const SurfaceMesh mesh = read_surface(metric_input);
+      if (mesh.dropped_vertex_count() > 0 && !metric_mesh_output) {
+        logger.warning(metric_input + " has " + std::to_string(mesh.dropped_vertex_count()) +
+                       " unreferenced vertices, which the .sol leaves out: its vertex numbering matches the surface "
+                       "written by --mesh-output, not " + metric_input);
+      }
+      nlohmann::json report;
+      const MetricStageResult result = run_metric_stage(mesh, config, report, logger);
+      write_medit_solution(to_solution(result.field), metric_output);
+      if (metric_mesh_output) write_surface(result.surface, *metric_mesh_output);
+      write_report_file(metric_report, report);
+      const auto& figures = report["metric"];
+      std::cout << metric_output << ": " << figures["vertices"] << " vertices, " << (result.field.anisotropic ? "tensors" : "sizes")
+                << ", epsilon " << figures["hausdorff_mm"] << " mm, sizes " << figures["size_min_mm"] << "-" << figures["size_max_mm"]
+                << " mm (mean " << figures["size_mean_mm"] << "), anisotropy up to " << figures["anisotropy_max"] << ", "
+                << figures["seconds"] << " s\n";
+      return 0;
+    }
     if (*volume) {
       volume_flags.apply(config);
       finalize_case(config, "command line");
-      const SurfaceMesh mesh = read_surface(volume_input);
-      VolumeReport report;
-      const TetMesh tets = tetrahedralize_surface(mesh, volume_options(config), &report, logger);
-      write_volume(tets, volume_output);
-      write_report_file(volume_report, {{"volume", to_json(report)}});
-      std::cout << volume_output << ": " << report.quality.tetrahedron_count << " tetrahedra, " << report.quality.point_count
-                << " points, dihedral " << report.quality.min_dihedral_deg << "-" << report.quality.max_dihedral_deg
-                << " deg, max radius-edge " << report.quality.max_radius_edge_ratio << "\n";
+      SurfaceMesh mesh = read_surface(volume_input);
+      const VolumeWriteOptions names = volume_write_options(config);  // a malformed name fails before meshing
+      nlohmann::json stage;
+      TetMesh tets;
+      try {
+        tets = run_volume_stage(mesh, config, stage, logger);
+      } catch (const SurfaceRejectedError& rejected) {
+        // The only file a refused surface leaves: the triangles the user has to repair.
+        const std::filesystem::path findings = volume_output + ".preflight.vtp";
+        write_preflight_findings(mesh, rejected, findings);
+        throw Error(std::string(rejected.what()) + " (the offending triangles are in " + findings.string() + ")");
+      }
+      write_volume(tets, volume_output, names);
+      if (volume_openfoam) {
+        try {
+          stage["openfoam"] = to_json(write_openfoam(tets, *volume_openfoam, names));
+        } catch (...) {
+          std::error_code ignored;
+          std::filesystem::remove(volume_output, ignored);  // all outputs or none
+          throw;
+        }
+      }
+      write_report_file(volume_report, stage);
+      const auto& quality = stage["volume"]["quality"];
+      std::cout << volume_output << ": " << quality["tetrahedra"] << " tetrahedra, " << quality["points"] << " points, dihedral "
+                << quality["min_dihedral_deg"] << "-" << quality["max_dihedral_deg"] << " deg, max radius-edge "
+                << quality["max_radius_edge_ratio"] << "\n";
+      if (stage.contains("openfoam")) {
+        std::cout << *volume_openfoam << ": OpenFOAM case, " << stage["openfoam"]["cells"] << " cells, patches";
+        for (const auto& patch : stage["openfoam"]["patches"]) {
+          std::cout << " " << patch["name"].get<std::string>() << " (" << patch["faces"] << ")";
+        }
+        std::cout << "\n";
+      }
       return 0;
     }
   } catch (const std::exception& error) {

@@ -26,17 +26,23 @@ const std::vector<KeyDescriptor>& table() {
        "Case name; the outputs go to <output_directory>/<name>/. In a batch each case needs its own name.", ""},
       {"", "input", ValueType::kPath, "", {}, 0, 0, {},
        "Input file: a label map or grey image (.nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, .vtk, or a DICOM folder) "
-       "or a surface mesh (.stl, .obj, .ply, .off, .vtp, .vtk, .mesh). Relative to the config file. "
+       "or a surface mesh (.stl, .obj, .ply, .off, .vtp, .vtk, .mesh), a slice stack (a folder, a file pattern such "
+       "as slices/ct%03d.png or slices/*.tif, a NRRD header naming the slice files) or a slice-contour file "
+       "(.contours text or .vtp polylines; see docs/architecture.md). Relative to the config file. "
        "Give either input or phantom.shape.", ""},
-      {"", "input_kind", ValueType::kEnum, "", std::string("auto"), 0, 0, {"auto", "image", "surface"},
-       "How to read input: auto decides by extension (.vtk is tried as an image first).", ""},
+      {"", "input_kind", ValueType::kEnum, "", std::string("auto"), 0, 0, {"auto", "image", "surface", "points", "slices", "contours"},
+       "How to read input: auto decides by extension (.vtk is tried as an image first; .xyz, .pts, and a .ply or .off "
+       "without faces are point clouds, whose 'surface' stage is the reconstruct section; .contours files are slice "
+       "contours; a file pattern with %, * or ? and a folder of 2D image or raw files are slice stacks; "
+       "'slices' also reads a .nhdr or DICOM folder as a stack, 'contours' also a .vtp of polylines).", ""},
       {"", "output_directory", ValueType::kPath, "", std::string("anatomesh_output"), 0, 0, {},
        "Folder for every case's outputs and report.json. Relative to the config file.", ""},
       {"", "stages", ValueType::kStringList, "", Strings{"surface", "smooth", "volume"}, 0, 0,
-       {"surface", "smooth", "simplify", "volume"},
+       {"surface", "smooth", "simplify", "metric", "volume"},
        "Stages to run, in this order. 'surface' extracts a surface from an image; for a surface-mesh input "
        "it is skipped when stages is not given. 'simplify' (the geometric mesh) is not in the default "
-       "chain: its coarse, curvature-sized triangles are not yet a computational mesh for TetGen.", ""},
+       "chain: its coarse, curvature-sized triangles are not yet a computational mesh for TetGen. 'metric' "
+       "computes the geometric metric of the current surface and writes metric.sol with metric.mesh.", ""},
       // ----- phantom --------------------------------------------------------------------
       {"phantom", "shape", ValueType::kEnum, "", {}, 0, 0, {"sphere", "torus", "bifurcation_aneurysm", "nested_spheres"},
        "Generate a synthetic label map of this analytic shape instead of reading input.", ""},
@@ -58,6 +64,39 @@ const std::vector<KeyDescriptor>& table() {
        "Grey-image mode: whether the inside is above or below the threshold.", ""},
       {"surface", "largest_component", ValueType::kBool, "", false, 0, 0, {},
        "Keep only the connected surface component of largest area.", ""},
+      // ----- slices (slice-stack input) -----------------------------------------------------
+      {"slices", "pattern", ValueType::kString, "", {}, 0, 0, {},
+       "When input is a folder: the slice file names in it, a printf pattern (ct%03d.png) or a glob (*.tif). "
+       "Not given: every .png/.tif/.tiff/.jpg/.jpeg/.bmp (and .raw with raw_size) file, in natural name order.", ""},
+      {"slices", "first_index", ValueType::kInteger, "", {}, -1e9, 1e9, {},
+       "First slice: the pattern's index (printf), or the position in the sorted list (folder, glob). "
+       "Not given: 0 or 1, whichever exists.", ""},
+      {"slices", "last_index", ValueType::kInteger, "", {}, -1e9, 1e9, {},
+       "Last slice (inclusive); every slice up to it must exist. Not given: the last of the consecutive run.", ""},
+      {"slices", "pixel_spacing", ValueType::kRealList, "mm", {}, 1e-6, 1e4, {},
+       "In-plane pixel size along i and j (two values). Not given: what the files say, else 1 mm.", ""},
+      {"slices", "slice_spacing", ValueType::kReal, "mm", 1.0, 1e-6, 1e4, {},
+       "Distance between the centres of adjacent 2D slices (the slice thickness for contiguous slices).", ""},
+      {"slices", "raw_size", ValueType::kIntegerList, "", {}, 1, 1e6, {},
+       "Headerless raw slices: width and height in pixels (two values); required for .raw files.", ""},
+      {"slices", "raw_pixel_type", ValueType::kEnum, "", std::string("uint16"), 0, 0,
+       {"uint8", "int8", "uint16", "int16", "uint32", "int32", "float", "double"}, "Raw slices: the pixel type.", ""},
+      {"slices", "raw_endianness", ValueType::kEnum, "", std::string("little"), 0, 0, {"little", "big"},
+       "Raw slices: byte order of multi-byte pixels.", ""},
+      {"slices", "raw_header_bytes", ValueType::kInteger, "", std::int64_t{0}, 0, 1e9, {},
+       "Raw slices: bytes to skip at the start of every file.", ""},
+      {"slices", "interpolation", ValueType::kEnum, "", std::string("shape_based"), 0, 0, {"shape_based", "none"},
+       "Thick slices (slice spacing above max_anisotropy times the pixel size) are resampled between slices before "
+       "extraction: label maps by interpolating signed distance maps, grey images linearly; 'none' extracts the "
+       "stack as it is (ledges one slice tall).", ""},
+      {"slices", "max_anisotropy", ValueType::kReal, "", 1.5, 1.01, 100.0, {},
+       "Slices count as thick when their spacing exceeds this many times the finer in-plane pixel size.", ""},
+      // ----- contours (slice-contour input) -------------------------------------------------
+      {"contours", "pixel_size", ValueType::kReal, "mm", 0.0, 0.0, 1e4, {},
+       "Raster pixel of each slice's signed distance field; 0 = automatic (1/128 of the contours' larger extent, "
+       "finer for narrow contours).", ""},
+      {"contours", "z_step", ValueType::kReal, "mm", 0.0, 0.0, 1e4, {},
+       "Sample spacing of the field between slices; 0 = the pixel size (near-cubic voxels).", ""},
       // ----- smooth -------------------------------------------------------------------------
       {"smooth", "iterations", ValueType::kInteger, "", std::int64_t{50}, 0, 100000, {},
        "Taubin lambda|mu iterations (the paper uses 150 on raw staircases).", ""},
@@ -69,6 +108,9 @@ const std::vector<KeyDescriptor>& table() {
       {"smooth", "keep_boundaries", ValueType::kBool, "", true, 0, 0, {}, "Keep open-boundary vertices fixed.", ""},
       {"smooth", "keep_label_interfaces", ValueType::kBool, "", true, 0, 0, {},
        "Keep vertices between triangles of different labels fixed.", ""},
+      {"smooth", "prevent_self_intersections", ValueType::kBool, "", true, 0, 0, {},
+       "Where the smoothed surface crosses itself (a folded thin sheet, a closed narrow gap), put the vertices "
+       "of the crossing triangles, then their rings, back to their input positions until no new crossing is left.", ""},
       {"smooth", "preserve_ridges", ValueType::kBool, "", false, 0, 0, {},
        "Detect ridges first and let ridge vertices move only along them. Off by default: on raw voxel "
        "surfaces every staircase step looks like a ridge.", ""},
@@ -89,6 +131,30 @@ const std::vector<KeyDescriptor>& table() {
        "are no worse than the ones they replace.", ""},
       {"simplify", "passes", ValueType::kInteger, "", std::int64_t{4}, 1, 100, {},
        "Rounds of collapses, flips and vertex relocation.", ""},
+      // ----- metric ---------------------------------------------------------------------------
+      {"metric", "hausdorff", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Tolerance epsilon: every chord of the sizes stays within this distance of the surface (MMG's hausd). "
+       "Give this or hausdorff_relative.", ""},
+      {"metric", "hausdorff_relative", ValueType::kReal, "", 0.001, 1e-7, 0.5, {},
+       "Tolerance as a fraction of the bounding-box diagonal (0.001 = 0.1%); used when hausdorff is not given.", ""},
+      {"metric", "h_min", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Smallest size (MMG's hmin). Not given: 0.001 of the bounding-box diagonal (at most h_max).", ""},
+      {"metric", "h_max", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Largest size (MMG's hmax). Not given: 0.1 of the bounding-box diagonal (at least h_min).", ""},
+      {"metric", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Constant user size (MMG's hsiz), intersected with the geometric metric. Not given: none.", ""},
+      {"metric", "size_file", ValueType::kPath, "", {}, 0, 0, {},
+       "Medit .sol of user sizes (type 1) or metric tensors (type 3), one per surface vertex in the surface's order, "
+       "intersected with the geometric metric. Relative to the config file.", ""},
+      {"metric", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
+       "Gradation beta (MMG's hgrad): along every edge, sizes grow by at most a factor beta per unit length in "
+       "the metric (h_B <= h_A + |AB| ln beta). 1 forces uniform sizes; a huge value leaves the field ungraded.", ""},
+      {"metric", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
+       "Write metric tensors (sizes along both principal directions) instead of isotropic sizes (the smaller one).", ""},
+      {"metric", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
+       "Edges whose triangles' normals differ by more than this are ridges; curvature is estimated on each side.", ""},
+      {"metric", "rings", ValueType::kInteger, "", std::int64_t{2}, 1, 4, {},
+       "Rings of neighbours in each vertex's curvature fit; 3 averages more noise away on rough scans.", ""},
       // ----- volume ---------------------------------------------------------------------------
       {"volume", "quality", ValueType::kReal, "", 1.5, 1.0, 100.0, {},
        "Bound on the radius-edge ratio of every tetrahedron (TetGen -q).", ""},
@@ -100,12 +166,72 @@ const std::vector<KeyDescriptor>& table() {
        "TetGen runs in a child process that is stopped after this long.", ""},
       {"volume", "preflight", ValueType::kBool, "", true, 0, 0, {},
        "Check the surface (closed, manifold, no self-intersection, no degenerate triangle) before TetGen.", ""},
+      {"volume", "volume_gradation", ValueType::kReal, "", 1.3, 0.0, 10.0, {},
+       "Growth of the target edge length away from the surface (the paper's dilution): h(x) = h(s) + (G-1)*|x-s| "
+       "from the nearest surface vertex s, imposed by a second TetGen run (-m). 1 <= G <= 10; 0 = off (one run).", ""},
+      {"volume", "surface_metric", ValueType::kPath, "", {}, 0, 0, {},
+       "Medit .sol with the target size at every surface vertex (scalar sizes in mm, or metric tensors, whose "
+       "smallest size is taken), in the surface's vertex order. Not given: the mean length of each vertex's edges.", ""},
+      {"volume", "optimization_level", ValueType::kInteger, "", std::int64_t{2}, 0, 10, {},
+       "TetGen -O: effort of its flip and smoothing optimisation against slivers (TetGen's default 2).", ""},
+      {"volume", "repair_slivers", ValueType::kBool, "", true, 0, 0, {},
+       "After TetGen, move interior points of tetrahedra still below min_dihedral_deg (the surface never moves).", ""},
+      {"volume", "cap_open_ends", ValueType::kBool, "", false, 0, 0, {},
+       "Close every open boundary loop (vessel ends) with a flat cap of its own face id, numbered from the largest "
+       "face id + 1 by decreasing perimeter, before meshing.", ""},
+      {"volume", "face_names", ValueType::kStringList, "", {}, 0, 0, {},
+       "Names of boundary face ids as ID=NAME (e.g. [\"1=wall\", \"2=inlet\", \"3=outlet_1\"]): Gmsh physical "
+       "names and OpenFOAM patches (type wall when the name contains 'wall'). Unnamed ids are face_<id>.", "face_name"},
+      {"volume", "region_names", ValueType::kStringList, "", {}, 0, 0, {},
+       "Names of regions as ID=NAME: Gmsh physical names and OpenFOAM cellZones. Unnamed regions are region_<id>.",
+       "region_name"},
+      // ----- reconstruct (point clouds) ---------------------------------------------------------
+      {"reconstruct", "method", ValueType::kEnum, "", std::string("advancing-front"), 0, 0,
+       {"advancing-front", "scale-space", "poisson"},
+       "advancing-front interpolates the points with Delaunay triangles; scale-space does the same on jet-smoothed "
+       "copies (noisy scans); poisson fits an implicit surface to oriented normals (estimated when absent) and is "
+       "closed by construction.", ""},
+      {"reconstruct", "scale", ValueType::kReal, "", 1.0, 1e-9, 1e9, {},
+       "Multiplies every input coordinate so that lengths are millimetres, e.g. 1000 for a scan in metres.", ""},
+      {"reconstruct", "neighbors", ValueType::kInteger, "", std::int64_t{18}, 6, 200, {},
+       "k of the nearest-neighbour queries: average spacing, outlier scores, jet normals, MST orientation, "
+       "scale-space smoothing.", ""},
+      {"reconstruct", "outlier_percentage", ValueType::kReal, "%", 5.0, 0.0, 50.0, {},
+       "Outlier removal: at most this percentage of the points, those with the largest RMS distance to their k "
+       "neighbours, is removed; 0 = none.", ""},
+      {"reconstruct", "outlier_spacing_factor", ValueType::kReal, "", 3.0, 1.0, 100.0, {},
+       "Of those, only points whose RMS neighbour distance exceeds this multiple of the average spacing are "
+       "outliers, so a clean scan loses nothing.", ""},
+      {"reconstruct", "grid_cell", ValueType::kReal, "mm", 0.0, 0.0, kInfinity, {},
+       "Grid simplification: one point per cubic cell of this edge (after scale); 0 keeps every point.", ""},
+      {"reconstruct", "fill_holes", ValueType::kBool, "", false, 0, 0, {},
+       "Fill every hole the reconstruction leaves (triangulated, refined and faired) so that the surface is closed "
+       "and can be volume-meshed. The holes are reported either way.", ""},
+      {"reconstruct", "largest_component", ValueType::kBool, "", true, 0, 0, {},
+       "Keep only the component with the most triangles; off: drop only components below 1% of it.", ""},
+      {"reconstruct", "label", ValueType::kInteger, "", std::int64_t{1}, -2147483648.0, 2147483647.0, {},
+       "Label of every reconstructed triangle.", ""},
+      {"reconstruct", "radius_ratio_bound", ValueType::kReal, "", 5.0, 0.1, 1000.0, {},
+       "advancing-front: the largest radius-edge ratio of a candidate triangle (CGAL's default).", ""},
+      {"reconstruct", "beta", ValueType::kReal, "rad", 0.52, 0.01, 3.1, {},
+       "advancing-front: the sharpest turn between neighbouring triangles the front may take (CGAL's default).", ""},
+      {"reconstruct", "max_perimeter", ValueType::kReal, "", 30.0, 0.0, 1000.0, {},
+       "advancing-front: refuse triangles whose perimeter exceeds this many average spacings, so the front leaves "
+       "holes instead of bridging concavities and unscanned regions far from the object; 0 = no bound.", ""},
+      {"reconstruct", "scale_space_iterations", ValueType::kInteger, "", std::int64_t{4}, 1, 100, {},
+       "scale-space: jet-smoothing iterations before meshing.", ""},
+      {"reconstruct", "poisson_distance", ValueType::kReal, "", 0.375, 0.01, 10.0, {},
+       "poisson: the surface mesher's distance bound, in average point spacings (smaller follows the points more "
+       "closely, with more triangles).", ""},
       // ----- output ---------------------------------------------------------------------------
       {"output", "surface_files", ValueType::kStringList, "", Strings{"surface.vtp"}, 0, 0, {},
        "Surface files written in the case folder; the format follows the extension "
        "(.stl, .obj, .ply, .off, .vtp, .vtk, .mesh).", ""},
       {"output", "volume_files", ValueType::kStringList, "", Strings{"volume.vtu", "volume.msh", "volume.mesh"}, 0, 0, {},
        "Volume files written in the case folder (.vtu, .msh = Gmsh 4.1, .mesh = Medit).", ""},
+      {"output", "openfoam_directory", ValueType::kString, "", {}, 0, 0, {},
+       "Also write the volume as an OpenFOAM case folder of this name in the case folder (constant/polyMesh with "
+       "one patch per face id and a cellZone per region, plus system/controlDict when missing).", ""},
   };
   return keys;
 }
@@ -115,9 +241,13 @@ const std::vector<SectionDescriptor>& sections() {
       {"", "The case: what to read, what to run, where to write."},
       {"phantom", "A synthetic label map with analytic geometry, instead of an input file."},
       {"surface", "Extraction of a closed, outward surface from a label map or grey image (VTK flying edges)."},
+      {"slices", "Slice-stack input: 2D files named by a folder or pattern, stacked along z; thick slices interpolated."},
+      {"contours", "Slice-contour input: closed polylines per slice joined into a surface through a signed distance field."},
       {"smooth", "Taubin lambda|mu smoothing, which removes voxel staircases without shrinking."},
       {"simplify", "The geometric mesh: the fewest triangles within a two-sided Hausdorff distance of the input."},
+      {"metric", "The geometric metric: sizes from curvature within the Hausdorff tolerance, clamped, graded (METHOD.md §3)."},
       {"volume", "Tetrahedra by TetGen, the surface kept exactly, one region per label."},
+      {"reconstruct", "Surface of a point-cloud input (CGAL): outliers, grid simplification, normals, reconstruction, repair, holes."},
       {"output", "Files written for each case, besides report.json."},
   };
   return list;

@@ -1,6 +1,8 @@
 // JSON forms of the stage reports.
 #include "anatomesh/pipeline/report.h"
 
+#include <cmath>
+
 #include "anatomesh/verification/self_intersection.h"
 
 namespace anatomesh::pipeline {
@@ -68,7 +70,40 @@ nlohmann::json to_json(const SmoothingReport& r) {
           {"mean_displacement_mm", r.mean_displacement_mm},
           {"roughness_before_deg", r.roughness_before_deg},
           {"roughness_after_deg", r.roughness_after_deg},
+          {"reverted_vertex_count", r.reverted_vertex_count},
+          {"self_intersecting_pairs_after", r.self_intersecting_pairs_after},
           {"seconds", r.seconds}};
+}
+
+nlohmann::json to_json(const ReconstructionReport& r) {
+  nlohmann::json holes = nlohmann::json::array();
+  for (const HoleReport& hole : r.holes) {
+    holes.push_back({{"edges", hole.edge_count}, {"perimeter_mm", hole.perimeter_mm}, {"filled", hole.filled}});
+  }
+  return {{"method", r.method},
+          {"input_points", r.input_points},
+          {"outliers_removed", r.outliers_removed},
+          {"simplification_removed", r.simplification_removed},
+          {"points_used", r.points_used},
+          {"average_spacing_mm", r.average_spacing_mm},
+          {"normals_estimated", r.normals_estimated},
+          {"unoriented_points_removed", r.unoriented_points_removed},
+          {"raw_triangles", r.raw_triangles},
+          {"non_manifold_vertices_split", r.non_manifold_vertices_split},
+          {"degenerate_triangles_removed", r.degenerate_triangles_removed},
+          {"components_found", r.components_found},
+          {"components_removed", r.components_removed},
+          {"triangles_removed", r.triangles_removed},
+          {"hole_count", r.holes.size()},
+          {"holes", holes},
+          {"holes_filled", r.holes_filled},
+          {"hole_triangles_added", r.hole_triangles_added},
+          {"closed", r.closed},
+          {"vertices", r.vertices},
+          {"triangles", r.triangles},
+          {"seconds_preprocessing", r.seconds_preprocessing},
+          {"seconds_reconstruction", r.seconds_reconstruction},
+          {"seconds_repair", r.seconds_repair}};
 }
 
 nlohmann::json to_json(const ExtractionReport& r) {
@@ -81,10 +116,41 @@ nlohmann::json to_json(const ExtractionReport& r) {
 }
 
 nlohmann::json to_json(const VolumeReport& r) {
+  nlohmann::json bands = nlohmann::json::array();
+  for (const SizeBand& band : r.size_bands) {
+    bands.push_back({{"depth_min_mm", band.depth_min_mm},
+                     {"depth_max_mm", std::isinf(band.depth_max_mm) ? nlohmann::json(nullptr) : nlohmann::json(band.depth_max_mm)},
+                     {"edges", band.edge_count},
+                     {"mean_edge_length_mm", band.mean_edge_length_mm},
+                     {"mean_target_size_mm", band.mean_target_size_mm}});
+  }
   return {{"tetgen_switches", r.tetgen_switches},
           {"surface_triangles", r.surface_triangle_count},
+          {"steiner_points", r.steiner_point_count},
           {"quality", to_json(r.quality)},
+          {"size_field", {{"gradation", r.gradation},
+                          {"surface_size_min_mm", r.surface_size_min_mm},
+                          {"surface_size_mean_mm", r.surface_size_mean_mm},
+                          {"surface_size_max_mm", r.surface_size_max_mm},
+                          {"background_points", r.background_point_count},
+                          {"bands_by_depth", bands}}},
+          {"sliver_repair", {{"below_dihedral_target_before", r.below_dihedral_target_before},
+                             {"below_dihedral_target_after", r.below_dihedral_target_after},
+                             {"points_moved", r.sliver_points_moved}}},
+          {"tetgen_seconds", r.tetgen_seconds},
           {"seconds", r.seconds}};
+}
+
+nlohmann::json to_json(const OpenFoamReport& r) {
+  nlohmann::json patches = nlohmann::json::array();
+  for (const OpenFoamPatch& patch : r.patches) {
+    patches.push_back({{"name", patch.name}, {"type", patch.type}, {"face_id", patch.face_id}, {"faces", patch.face_count},
+                       {"start_face", patch.start_face}, {"area_mm2", patch.area_mm2}});
+  }
+  nlohmann::json zones = nlohmann::json::array();
+  for (const auto& [name, cells] : r.cell_zones) zones.push_back({{"name", name}, {"cells", cells}});
+  return {{"points", r.point_count}, {"cells", r.cell_count}, {"faces", r.face_count},
+          {"internal_faces", r.internal_face_count}, {"patches", patches}, {"cell_zones", zones}};
 }
 
 nlohmann::json to_json(const FeatureReport& r) {

@@ -2,9 +2,12 @@
 #include "anatomesh/pipeline/runner.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include "anatomesh/core/error.h"
@@ -18,6 +21,10 @@
 #include "anatomesh/pipeline/report.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/pipeline/label_boundary_distance.h"
+#include "anatomesh/pipeline/slice_input.h"
+#include "anatomesh/reconstruction/point_cloud.h"
+#include "anatomesh/mesh_io/solution_io.h"
+#include "anatomesh/volume/cap_open_ends.h"
 #include "anatomesh/volume/tetrahedralize.h"
 
 namespace anatomesh::pipeline {
@@ -148,6 +155,7 @@ SmoothingOptions smoothing_options(const CaseConfig& config) {
                                                                                    : SmoothingWeighting::kUniform;
   options.keep_boundaries = config.get_bool("smooth.keep_boundaries");
   options.keep_label_interfaces = config.get_bool("smooth.keep_label_interfaces");
+  options.prevent_self_intersections = config.get_bool("smooth.prevent_self_intersections");
   return options;
 }
 
@@ -208,6 +216,84 @@ nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& o
   return json;
 }
 
+ReconstructionOptions reconstruction_options(const CaseConfig& config) {
+  ReconstructionOptions options;
+  options.method = *parse_reconstruction_method(config.get_string("reconstruct.method"));
+  options.scale = config.get_real("reconstruct.scale");
+  options.neighbors = static_cast<int>(config.get_integer("reconstruct.neighbors"));
+  options.outlier_percentage = config.get_real("reconstruct.outlier_percentage");
+  options.outlier_spacing_factor = config.get_real("reconstruct.outlier_spacing_factor");
+  options.grid_cell_mm = config.get_real("reconstruct.grid_cell");
+  options.fill_holes = config.get_bool("reconstruct.fill_holes");
+  options.largest_component = config.get_bool("reconstruct.largest_component");
+  options.label = static_cast<std::int32_t>(config.get_integer("reconstruct.label"));
+  options.advancing_front_radius_ratio_bound = config.get_real("reconstruct.radius_ratio_bound");
+  options.advancing_front_beta = config.get_real("reconstruct.beta");
+  options.advancing_front_max_perimeter_spacings = config.get_real("reconstruct.max_perimeter");
+  options.scale_space_iterations = static_cast<int>(config.get_integer("reconstruct.scale_space_iterations"));
+  options.poisson_distance_spacing_factor = config.get_real("reconstruct.poisson_distance");
+  return options;
+}
+
+nlohmann::json run_reconstruct_stage(SurfaceMesh& surface, PointCloud cloud, const CaseConfig& config, const Logger& logger) {
+  ReconstructionReport reconstruction;
+  surface = reconstruct_surface(std::move(cloud), reconstruction_options(config), &reconstruction, logger);
+  return {{"reconstruction", to_json(reconstruction)}, {"checks", surface_checks_json(surface)}};
+}
+
+MetricOptions metric_options(const CaseConfig& config) {
+  MetricOptions options;
+  if (config.has_value("metric.hausdorff")) {
+    options.hausdorff = config.get_real("metric.hausdorff");
+  } else {
+    options.hausdorff_relative = config.get_real("metric.hausdorff_relative");
+  }
+  if (config.has_value("metric.h_min")) options.h_min = config.get_real("metric.h_min");
+  if (config.has_value("metric.h_max")) options.h_max = config.get_real("metric.h_max");
+  if (config.has_value("metric.h_size")) options.h_size = config.get_real("metric.h_size");
+  options.gradation = config.get_real("metric.gradation");
+  options.anisotropic = config.get_bool("metric.anisotropic");
+  options.ridge_angle_deg = config.get_real("metric.ridge_angle_deg");
+  options.curvature.rings = static_cast<int>(config.get_integer("metric.rings"));
+  return options;
+}
+
+MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json,
+                                   const Logger& logger) {
+  MetricStageResult result{surface, {}};
+  result.surface.compact();
+  MetricOptions options = metric_options(config);
+  if (config.has_value("metric.size_file")) {
+    const std::filesystem::path file = resolve_path(config, config.get_string("metric.size_file"));
+    options.user_metric = user_metric_from_solution(read_medit_solution(file), result.surface.vertex_slot_count(),
+                                                    file.string() + " (metric.size_file)");
+  }
+  MetricReport report;
+  result.field = compute_metric(result.surface, options, &report, logger);
+  stage_json["metric"] = {{"vertices", report.vertex_count},
+                          {"hausdorff_mm", report.hausdorff_mm},
+                          {"h_min_mm", report.h_min_mm},
+                          {"h_max_mm", report.h_max_mm},
+                          {"gradation", report.gradation},
+                          {"anisotropic", report.anisotropic},
+                          {"ridge_edges", report.ridge_edge_count},
+                          {"ridge_vertices_with_sides", report.multi_side_vertex_count},
+                          {"fallback_estimates", report.fallback_estimate_count},
+                          {"size_min_mm", report.size_min_mm},
+                          {"size_max_mm", report.size_max_mm},
+                          {"size_mean_mm", report.size_mean_mm},
+                          {"anisotropy_min", report.anisotropy_min},
+                          {"anisotropy_mean", report.anisotropy_mean},
+                          {"anisotropy_max", report.anisotropy_max},
+                          {"gradation_corrected_vertices", report.gradation_report.corrected_vertices},
+                          {"gradation_edge_checks", report.gradation_report.edge_checks},
+                          {"curvature_seconds", report.curvature_seconds},
+                          {"metric_seconds", report.metric_seconds},
+                          {"gradation_seconds", report.gradation_report.seconds},
+                          {"seconds", report.seconds}};
+  return result;
+}
+
 VolumeOptions volume_options(const CaseConfig& config) {
   VolumeOptions options;
   options.quality = config.get_real("volume.quality");
@@ -215,7 +301,119 @@ VolumeOptions volume_options(const CaseConfig& config) {
   options.max_volume_mm3 = config.get_real("volume.max_volume");
   options.timeout_seconds = config.get_real("volume.timeout_seconds");
   options.preflight = config.get_bool("volume.preflight");
+  options.gradation = config.get_real("volume.volume_gradation");
+  options.optimization_level = static_cast<int>(config.get_integer("volume.optimization_level"));
+  options.repair_slivers = config.get_bool("volume.repair_slivers");
   return options;
+}
+
+namespace {
+
+// "ID=NAME" entries of a names key; the error names the key and the entry.
+std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, const std::string& key) {
+  std::map<std::int32_t, std::string> names;
+  if (!config.has_value(key)) return names;
+  for (const std::string& entry : config.get_string_list(key)) {
+    const auto equals = entry.find('=');
+    std::int32_t id = 0;
+    const char* begin = entry.data();
+    const auto parsed = std::from_chars(begin, begin + (equals == std::string::npos ? 0 : equals), id);
+    if (equals == std::string::npos || equals == 0 || parsed.ec != std::errc() || parsed.ptr != begin + equals ||
+        equals + 1 == entry.size()) {
+      throw Error(key + ": '" + entry + "' is not ID=NAME (an integer id, '=', a name), e.g. 2=inlet");
+    }
+    if (!names.emplace(id, entry.substr(equals + 1)).second) throw Error(key + ": id " + std::to_string(id) + " is named twice");
+  }
+  return names;
+}
+
+// The largest eigenvalue of a symmetric 3x3 matrix (Smith's trigonometric formula).
+double largest_eigenvalue(const SymmetricMatrix3& m) {
+  const double off = m.xy * m.xy + m.xz * m.xz + m.yz * m.yz;
+  const double trace = (m.xx + m.yy + m.zz) / 3.0;
+  if (off <= 0.0) return std::max({m.xx, m.yy, m.zz});
+  const double a = m.xx - trace, b = m.yy - trace, c = m.zz - trace;
+  const double p = std::sqrt((a * a + b * b + c * c + 2.0 * off) / 6.0);
+  const SymmetricMatrix3 shifted{a / p, m.xy / p, m.xz / p, b / p, m.yz / p, c / p};
+  const double half_determinant = std::clamp(shifted.determinant() / 2.0, -1.0, 1.0);
+  return trace + 2.0 * p * std::cos(std::acos(half_determinant) / 3.0);
+}
+
+// Sizes at the vertex slots of `surface`: its first `metric_vertex_count` vertices from the
+// .sol (a scalar size, or the smallest size 1/sqrt(lambda_max) of a tensor), the others (cap
+// points) from their edge lengths.
+std::vector<double> sizes_from_metric(const std::filesystem::path& path, const SurfaceMesh& surface,
+                                      std::size_t metric_vertex_count) {
+  const VertexSolution solution = read_medit_solution(path);
+  if (solution.size() != metric_vertex_count || surface.vertex_slot_count() != surface.vertex_count()) {
+    throw Error(path.string() + ": volume.surface_metric has " + std::to_string(solution.size()) + " values for a surface of " +
+                std::to_string(metric_vertex_count) + " vertices");
+  }
+  std::vector<double> sizes = mean_incident_edge_lengths(surface);
+  for (std::size_t v = 0; v < metric_vertex_count; ++v) {
+    const double size = solution.kind == VertexSolution::Kind::kScalar
+                            ? solution.scalars[v]
+                            : 1.0 / std::sqrt(largest_eigenvalue(solution.tensors[v]));
+    if (!(std::isfinite(size) && size > 0.0)) {
+      throw Error(path.string() + ": the size at vertex " + std::to_string(v + 1) + " is not a positive length");
+    }
+    sizes[v] = size;
+  }
+  return sizes;
+}
+
+}  // namespace
+
+VolumeWriteOptions volume_write_options(const CaseConfig& config) {
+  VolumeWriteOptions options;
+  options.face_names = parse_id_names(config, "volume.face_names");
+  options.region_names = parse_id_names(config, "volume.region_names");
+  return options;
+}
+
+TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
+  const std::size_t input_vertex_count = surface.vertex_count();
+  if (config.get_bool("volume.cap_open_ends")) {
+    std::int32_t largest_label = 0;
+    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+      if (surface.is_triangle_alive(TriangleId(t))) largest_label = std::max(largest_label, surface.label(TriangleId(t)));
+    }
+    CapReport caps;
+    surface = cap_open_ends(surface, largest_label + 1, &caps);
+    nlohmann::json list = nlohmann::json::array();
+    for (const CapReport::Cap& cap : caps.caps) {
+      list.push_back({{"face_id", cap.face_id}, {"boundary_edges", cap.boundary_edge_count}, {"perimeter_mm", cap.perimeter_mm},
+                      {"area_mm2", cap.area_mm2}, {"triangles", cap.triangle_count},
+                      {"centre_mm", {cap.centre.x, cap.centre.y, cap.centre.z}}});
+    }
+    stage_json["caps"] = list;
+    logger.info("capped " + std::to_string(caps.caps.size()) + " open ends");
+  }
+  VolumeOptions options = volume_options(config);
+  if (config.has_value("volume.surface_metric")) {
+    options.surface_sizes = sizes_from_metric(resolve_path(config, config.get_string("volume.surface_metric")), surface,
+                                              input_vertex_count);
+  }
+  VolumeReport volume_report;
+  TetMesh volume = tetrahedralize_surface(surface, options, &volume_report, logger);
+  stage_json["volume"] = to_json(volume_report);
+  const std::string boundary = compare_volume_boundary(volume, surface);
+  stage_json["boundary_matches_surface"] = boundary.empty();
+  if (!boundary.empty()) throw Error("volume: the tetrahedral boundary differs from the surface: " + boundary);
+  const std::string invalid = volume.validate();
+  if (!invalid.empty()) throw Error("volume: invalid tetrahedral mesh: " + invalid);
+  return volume;
+}
+
+void write_preflight_findings(const SurfaceMesh& surface, const SurfaceRejectedError& error, const std::filesystem::path& path) {
+  std::vector<Vector3> positions(surface.positions().begin(), surface.positions().end());
+  std::vector<std::array<std::uint32_t, 3>> triangles(surface.triangle_slot_count(), {0, 0, 0});
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (surface.is_triangle_alive(TriangleId(t))) triangles[t] = surface.triangle(TriangleId(t));
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> flagged;
+  for (const auto& triangle : error.offending_triangles()) flagged.emplace_back(triangle.triangle, triangle.problems);
+  write_flagged_triangles(positions, triangles, flagged, path);
 }
 
 // Extraction promises a closed, manifold, outward surface; a broken promise fails the case.
@@ -262,12 +460,33 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     bool have_image = false;
     SurfaceMesh surface;
     bool have_surface = false;
+    PointCloud points;
+    bool have_points = false;
+    std::optional<ExtractionOptions> slice_inside;  // a slice stack's or contour field's inside, decided on reading
     nlohmann::json read_stage{{"stage", "read"}};
     if (config.has_value("phantom.shape")) {
       image = load_case_image(config);
       have_image = true;
       report["inputs"] = {{{"phantom", config.get_string("phantom.shape")}}};
       read_stage["image"] = image_json(image);
+    } else if (const SliceInputKind slice_kind =
+                   slice_input_kind(config.get_string("input_kind"), resolve_path(config, config.get_string("input")));
+               slice_kind != SliceInputKind::kNone) {
+      // A slice stack or contour file: every slice file is hashed, then the volume (or contour
+      // field) goes through the same surface stage as an image.
+      const std::filesystem::path input = resolve_path(config, config.get_string("input"));
+      report["inputs"] = nlohmann::json::array();
+      std::vector<std::filesystem::path> files = slice_input_files(config, slice_kind, input);
+      if (files.size() == 1 && files[0] == input) files = input_files(input);  // a header names its data files
+      for (const auto& file : files) {
+        report["inputs"].push_back(nlohmann::json{{"path", file.string()}, {"sha256", sha256_file(file)}});
+      }
+      SliceInput prepared = read_slice_input(config, slice_kind, input);
+      image = std::move(prepared.image);
+      slice_inside = std::move(prepared.inside);
+      have_image = true;
+      read_stage["image"] = image_json(image);
+      read_stage[slice_kind == SliceInputKind::kContours ? "contours" : "slices"] = prepared.report;
     } else {
       const std::filesystem::path input = resolve_path(config, config.get_string("input"));
       if (!std::filesystem::exists(input)) throw Error(input.string() + ": input not found (key 'input')");
@@ -278,6 +497,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       }
       const std::string kind = config.get_string("input_kind");
       bool as_image = kind == "image" || (kind == "auto" && is_image_path(input));
+      const bool as_points = kind == "points" || (kind == "auto" && is_point_cloud_file(input));
       if (kind == "auto" && lowercase_extension(input) == ".vtk") {
         // Legacy VTK holds images or polydata: try the image reader first.
         try {
@@ -294,6 +514,10 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       }
       if (have_image) {
         read_stage["image"] = image_json(image);
+      } else if (as_points) {
+        points = read_point_cloud(input);
+        have_points = true;
+        read_stage["points"] = {{"points", points.positions.size()}, {"normals", points.has_normals()}};
       } else {
         surface = read_surface(input);
         have_surface = true;
@@ -309,12 +533,19 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     if (have_surface && !config.is_set("stages")) std::erase(stages, "surface");
     TetMesh volume;
     bool have_volume = false;
+    std::optional<MetricStageResult> metric;  // the metric stage's field and the surface it belongs to
     // What counts as inside, decided once: without labels or threshold it scans every voxel.
-    const ExtractionOptions inside = have_image ? extraction_options(config, image) : ExtractionOptions{};
+    const ExtractionOptions inside =
+        slice_inside ? *slice_inside : (have_image ? extraction_options(config, image) : ExtractionOptions{});
     for (const std::string& stage : stages) {
       const Stopwatch stage_time;
       nlohmann::json stage_json{{"stage", stage}};
-      if (stage == "surface") {
+      if (stage == "surface" && have_points) {
+        // A point cloud's surface comes from the reconstruction (the reconstruct section).
+        stage_json.update(run_reconstruct_stage(surface, std::move(points), config, logger));
+        have_points = false;
+        have_surface = true;
+      } else if (stage == "surface") {
         if (!have_image) throw Error("stage 'surface' needs an image input, but " + config.get_string("input") + " is a surface mesh");
         ExtractionReport extraction;
         surface = extract_surface(image, inside, &extraction, logger);
@@ -348,17 +579,21 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
           report["stages"].push_back(stage_json);
           throw;
         }
+      } else if (stage == "metric") {
+        if (!have_surface) throw Error("stage 'metric' needs a surface");
+        metric = run_metric_stage(surface, config, stage_json, logger);
       } else if (stage == "volume") {
         if (!have_surface) throw Error("stage 'volume' needs a surface");
-        VolumeReport volume_report;
-        volume = tetrahedralize_surface(surface, volume_options(config), &volume_report, logger);
+        try {
+          volume = run_volume_stage(surface, config, stage_json, logger);
+        } catch (const SurfaceRejectedError& rejected) {
+          // The one file a failed case leaves besides report.json: what the user must repair.
+          const std::filesystem::path findings = result.output_directory / "volume.preflight.vtp";
+          std::filesystem::create_directories(result.output_directory);
+          write_preflight_findings(surface, rejected, findings);
+          throw Error(std::string(rejected.what()) + " (the offending triangles are in " + findings.string() + ")");
+        }
         have_volume = true;
-        stage_json["volume"] = to_json(volume_report);
-        const std::string boundary = compare_volume_boundary(volume, surface);
-        stage_json["boundary_matches_surface"] = boundary.empty();
-        if (!boundary.empty()) throw Error("volume: the tetrahedral boundary differs from the surface: " + boundary);
-        const std::string invalid = volume.validate();
-        if (!invalid.empty()) throw Error("volume: invalid tetrahedral mesh: " + invalid);
       }
       stage_json["seconds"] = stage_time.seconds();
       report["stages"].push_back(stage_json);
@@ -373,10 +608,25 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         result.outputs.push_back(result.output_directory / file);
       }
     }
+    if (metric) {
+      // MMG's convention: the mesh and its solution share a base name.
+      write_surface(metric->surface, result.output_directory / "metric.mesh");
+      result.outputs.push_back(result.output_directory / "metric.mesh");
+      write_medit_solution(to_solution(metric->field), result.output_directory / "metric.sol");
+      result.outputs.push_back(result.output_directory / "metric.sol");
+    }
     if (have_volume) {
+      const VolumeWriteOptions names = volume_write_options(config);
       for (const std::string& file : config.get_string_list("output.volume_files")) {
-        write_volume(volume, result.output_directory / file);
+        write_volume(volume, result.output_directory / file, names);
         result.outputs.push_back(result.output_directory / file);
+      }
+      if (config.has_value("output.openfoam_directory")) {
+        const std::filesystem::path folder = result.output_directory / config.get_string("output.openfoam_directory");
+        const bool existed = std::filesystem::exists(folder);
+        const OpenFoamReport foam = write_openfoam(volume, folder, names);
+        if (!existed) result.outputs.push_back(folder);
+        report["openfoam"] = to_json(foam);
       }
     }
     result.success = true;
@@ -385,7 +635,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     result.error = error.what();
     for (const auto& written : result.outputs) {
       std::error_code ignored;
-      std::filesystem::remove(written, ignored);  // no half set of outputs from a failed case
+      std::filesystem::remove_all(written, ignored);  // no half set of outputs from a failed case
     }
     result.outputs.clear();
   }

@@ -1,1 +1,1 @@
-anatomesh_add_test(image_io_tests SOURCES image_io_test.cpp LIBRARIES anatomesh_image_io)
+anatomesh_add_test(image_io_tests SOURCES image_io_test.cpp slice_stack_test.cpp LIBRARIES anatomesh_image_io)

@@ -5,4 +5,5 @@ anatomesh_add_test(mesh_io_tests
     volume_io_test.cpp
     solution_io_test.cpp
     atomic_file_test.cpp
+    openfoam_test.cpp
   LIBRARIES anatomesh_mesh_io)

@@ -2,14 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
 namespace {
 
 using anatomesh::testing::TemporaryDirectory;
+using anatomesh::testing::read_text_file;
 using anatomesh::testing::write_text_file;
 
 struct CommandResult {
@@ -142,10 +146,135 @@ TEST(Cli, VolumeRefusesASelfIntersectingSurfaceWithoutOutputs) {
   write_text_file(folder / "crossing.off",
                   "OFF\n8 8 0\n0 0 0\n2 0 0\n0 2 0\n0 0 2\n0.5 0.5 0.5\n2.5 0.5 0.5\n0.5 2.5 0.5\n0.5 0.5 2.5\n"
                   "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n");
-  const CommandResult result = run_cli("volume crossing.off -o crossing.vtu", folder.path());
+  const CommandResult result = run_cli("volume crossing.off -o crossing.vtu --openfoam case", folder.path());
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_NE(result.output.find("intersect"), std::string::npos) << result.output;
   EXPECT_FALSE(std::filesystem::exists(folder / "crossing.vtu"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "case"));
+  // The one file left: the crossing triangles, for the user to open.
+  const std::string findings = read_text_file(folder / "crossing.vtu.preflight.vtp");
+  EXPECT_NE(result.output.find("crossing.vtu.preflight.vtp"), std::string::npos) << result.output;
+  EXPECT_NE(findings.find("Name=\"surface_triangle\""), std::string::npos) << findings;
+  // Three crossing pairs: the first tetrahedron's face 3 with the second's faces 4, 5 and 6.
+  EXPECT_NE(findings.find("NumberOfPolys=\"4\""), std::string::npos) << findings;
+  EXPECT_NE(findings.find("Name=\"surface_triangle\" format=\"ascii\">\n3\n4\n5\n6\n"), std::string::npos) << findings;
+}
+
+// An open tube (a vessel cut at both ends) as OFF: 24 segments of radius 3, 13 rings over 10 mm.
+std::string open_tube_off() {
+  const int segments = 24, rings = 13;
+  std::string text = "OFF\n" + std::to_string(segments * rings) + " " + std::to_string(2 * segments * (rings - 1)) + " 0\n";
+  for (int k = 0; k < rings; ++k) {
+    for (int j = 0; j < segments; ++j) {
+      const double angle = 2.0 * 3.14159265358979 * (j + 0.5 * (k % 2)) / segments;
+      text += std::to_string(3.0 * std::cos(angle)) + " " + std::to_string(3.0 * std::sin(angle)) + " " +
+              std::to_string(10.0 * k / (rings - 1)) + "\n";
+    }
+  }
+  auto index = [&](int k, int j) { return std::to_string(k * segments + (j % segments)); };
+  for (int k = 0; k + 1 < rings; ++k) {
+    for (int j = 0; j < segments; ++j) {
+      if (k % 2 == 0) {
+        text += "3 " + index(k, j) + " " + index(k, j + 1) + " " + index(k + 1, j) + "\n";
+        text += "3 " + index(k, j + 1) + " " + index(k + 1, j + 1) + " " + index(k + 1, j) + "\n";
+      } else {
+        text += "3 " + index(k, j) + " " + index(k + 1, j + 1) + " " + index(k + 1, j) + "\n";
+        text += "3 " + index(k, j) + " " + index(k, j + 1) + " " + index(k + 1, j + 1) + "\n";
+      }
+    }
+  }
+  return text;
+}
+
+TEST(Cli, VolumeCapsAVesselAndWritesANamedOpenFoamCase) {
+  TemporaryDirectory folder;
+  write_text_file(folder / "tube.off", open_tube_off());
+  const CommandResult result =
+      run_cli("volume tube.off -o tube.msh --cap-open-ends --volume-gradation 1.3 --quality 1.5 --face-name 0=wall "
+              "--face-name 1=inlet --face-name 2=outlet_1 --openfoam case --report volume.json",
+              folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("patches wall ("), std::string::npos) << result.output;
+  const std::string boundary = read_text_file(folder / "case" / "constant" / "polyMesh" / "boundary");
+  for (const char* patch : {"wall\n    {\n        type            wall;", "inlet\n    {\n        type            patch;",
+                            "outlet_1\n    {\n        type            patch;"}) {
+    EXPECT_NE(boundary.find(patch), std::string::npos) << boundary;
+  }
+  const std::string msh = read_text_file(folder / "tube.msh");
+  EXPECT_NE(msh.find("\"outlet_1\""), std::string::npos);
+  const auto report = nlohmann::json::parse(read_text_file(folder / "volume.json"));
+  EXPECT_EQ(report["caps"].size(), 2u);
+  EXPECT_EQ(report["openfoam"]["patches"].size(), 3u);
+  // Measured 9.4 degrees and radius-edge 2.44: a few tetrahedra resting on this coarse
+  // 24-segment tube's surface, which -Y keeps and the sliver repair does not move (the 10 degree
+  // and ratio-2 bounds are asserted on the finer 32-segment tube in tests/volume).
+  EXPECT_GT(report["volume"]["quality"]["min_dihedral_deg"].get<double>(), 5.0);
+  EXPECT_LT(report["volume"]["quality"]["max_radius_edge_ratio"].get<double>(), 5.0);
+  EXPECT_GT(report["volume"]["size_field"]["bands_by_depth"].size(), 1u);
+  // Sizes from a surface metric (.sol, one scalar per input vertex; the cap points keep their
+  // edge lengths, all above 0.4 mm here): the smallest surface size is the metric's.
+  std::string sizes = "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n312\n1 1\n";
+  for (int v = 0; v < 312; ++v) sizes += "0.4\n";
+  write_text_file(folder / "sizes.sol", sizes + "End\n");
+  const CommandResult sized =
+      run_cli("volume tube.off -o sized.vtu --cap-open-ends --surface-metric sizes.sol --report sized.json", folder.path());
+  ASSERT_EQ(sized.exit_code, 0) << sized.output;
+  const auto sized_report = nlohmann::json::parse(read_text_file(folder / "sized.json"));
+  EXPECT_DOUBLE_EQ(sized_report["volume"]["size_field"]["surface_size_min_mm"].get<double>(), 0.4);
+  EXPECT_GT(sized_report["volume"]["quality"]["tetrahedra"].get<double>(), report["volume"]["quality"]["tetrahedra"].get<double>());
+  // A malformed name fails before anything is written.
+  const CommandResult bad = run_cli("volume tube.off -o other.vtu --cap-open-ends --face-name wall", folder.path());
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("volume.face_names: 'wall' is not ID=NAME"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "other.vtu"));
+}
+
+// Points on a sphere of radius 10 along a Fibonacci spiral (even spacing, no randomness).
+std::string sphere_points_xyz(int count) {
+  std::string text;
+  const double golden = 3.14159265358979 * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < count; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / count;
+    const double r = std::sqrt(1.0 - z * z);
+    text += std::to_string(10.0 * r * std::cos(golden * i)) + " " + std::to_string(10.0 * r * std::sin(golden * i)) + " " +
+            std::to_string(10.0 * z) + "\n";
+  }
+  return text;
+}
+
+TEST(Cli, ReconstructPointCloudsAndRefuseBadOnes) {
+  TemporaryDirectory folder;
+  write_text_file(folder / "sphere.xyz", sphere_points_xyz(3000));
+  CommandResult result = run_cli("reconstruct sphere.xyz -o sphere.ply --fill-holes --report reconstruct.json", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("advancing-front"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("closed, manifold, outward"), std::string::npos) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(folder / "reconstruct.json"));
+  result = run_cli("reconstruct sphere.xyz -o poisson.vtp --method poisson", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("closed, manifold, outward"), std::string::npos) << result.output;
+
+  // A config whose input is a point file: the surface stage reconstructs it.
+  write_text_file(folder / "points.yaml", "name: sphere_points\ninput: sphere.xyz\nstages: [surface, smooth]\n"
+                                          "reconstruct:\n  fill_holes: true\nsmooth:\n  iterations: 5\n");
+  result = run_cli("run points.yaml", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(folder / "anatomesh_output" / "sphere_points" / "surface.vtp"));
+
+  std::string line;
+  for (int i = 0; i < 50; ++i) line += std::to_string(i) + " " + std::to_string(2 * i) + " " + std::to_string(3 * i) + "\n";
+  write_text_file(folder / "line.xyz", line);
+  result = run_cli("reconstruct line.xyz -o line.ply", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("collinear"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "line.ply"));
+  write_text_file(folder / "typo.xyz", "1 2 3\n4 5 six\n");
+  result = run_cli("reconstruct typo.xyz -o typo.ply", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("typo.xyz:2"), std::string::npos) << result.output;
+  result = run_cli("reconstruct sphere.xyz -o bad.ply --method marching-cubes", folder.path());
+  EXPECT_NE(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("advancing-front"), std::string::npos) << result.output;  // the choices are listed
 }
 
 }  // namespace

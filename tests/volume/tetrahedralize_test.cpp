@@ -60,7 +60,7 @@ TEST(Tetrahedralize, IcosphereKeepsItsSurfaceAndVolume) {
   const TetMesh mesh = tetrahedralize_surface(surface, {.quality = 1.5, .min_dihedral_deg = 10.0}, &report, logger);
   EXPECT_EQ(mesh.validate(), "");
   EXPECT_EQ(compare_volume_boundary(mesh, surface), "");
-  EXPECT_EQ(report.tetgen_switches, "pYq1.5/10AQ");
+  EXPECT_EQ(report.tetgen_switches, "pYq1.5/10mAQ");  // graded by default: the second run sizes by -m
   EXPECT_EQ(report.surface_triangle_count, 1280u);
   EXPECT_GT(report.steiner_point_count, 0u);  // refinement added interior points
   EXPECT_EQ(report.quality.tetrahedron_count, mesh.tetrahedra.size());
@@ -76,14 +76,15 @@ TEST(Tetrahedralize, IcosphereKeepsItsSurfaceAndVolume) {
   EXPECT_FALSE(logger.messages.empty());
 }
 
-// What TetGen 1.5 delivers on smooth surfaces whose triangles are fine: the radius-edge
-// bound holds (Delaunay refinement guarantees it wherever it may split); the dihedral
-// bound is only a refinement target.  Measured with Debian's TetGen 1.5.0: sphere ratio
-// 1.495 / min dihedral 10.04°, torus 1.496 / 9.45°.
+// What TetGen 1.5 delivers on smooth surfaces whose triangles are fine, without a size field:
+// the radius-edge bound holds (Delaunay refinement guarantees it wherever it may split); the
+// dihedral bound is only a refinement target.  Measured with Debian's TetGen 1.5.0: sphere
+// ratio 1.495 / min dihedral 10.04°, torus 1.496 / 9.45° (10.12° after the sliver repair).
 TEST(Tetrahedralize, RadiusEdgeBoundHoldsOnSmoothSurfaces) {
   for (const auto& surface : {make_icosphere(3, 1.0), testing::make_torus(48, 16, 3.0, 1.0)}) {
     VolumeReport report;
-    const TetMesh mesh = tetrahedralize_surface(surface, {.quality = 1.5, .min_dihedral_deg = 10.0}, &report);
+    const TetMesh mesh =
+        tetrahedralize_surface(surface, {.quality = 1.5, .min_dihedral_deg = 10.0, .gradation = 0.0}, &report);
     EXPECT_EQ(compare_volume_boundary(mesh, surface), "");
     EXPECT_LE(report.quality.max_radius_edge_ratio, 1.5);
     EXPECT_GT(report.quality.min_dihedral_deg, 9.0);
@@ -93,7 +94,7 @@ TEST(Tetrahedralize, RadiusEdgeBoundHoldsOnSmoothSurfaces) {
 
 TEST(Tetrahedralize, TighterRadiusEdgeBoundIsMet) {
   VolumeReport report;
-  tetrahedralize_surface(make_icosphere(3, 1.0), {.quality = 1.2, .min_dihedral_deg = 0.0}, &report);
+  tetrahedralize_surface(make_icosphere(3, 1.0), {.quality = 1.2, .min_dihedral_deg = 0.0, .gradation = 0.0}, &report);
   EXPECT_EQ(report.tetgen_switches, "pYq1.2/0AQ");
   EXPECT_LE(report.quality.max_radius_edge_ratio, 1.2);
 }
@@ -145,7 +146,7 @@ TEST(Tetrahedralize, MaxVolumeBoundsEveryTetrahedron) {
   const auto surface = make_icosphere(3, 1.0);
   VolumeReport report;
   const TetMesh mesh = tetrahedralize_surface(surface, {.max_volume_mm3 = 0.002}, &report);
-  EXPECT_EQ(report.tetgen_switches, "pYq1.5/10a0.002AQ");
+  EXPECT_EQ(report.tetgen_switches, "pYq1.5/10ma0.002AQ");
   double largest = 0.0;
   for (const auto& tet : mesh.tetrahedra) {
     largest = std::max(largest, tetrahedron_signed_volume(mesh.points[tet[0]], mesh.points[tet[1]],
@@ -297,7 +298,8 @@ TEST(Tetrahedralize, TetGenFailureIsAnErrorNotACrash) {
   const auto sphere = make_icosphere(2);
   const auto surface = combine({sphere, sphere}, {1, 2}, {{0, 0, 0}, {1.0, 0.2, 0.1}});
   const std::string message = error_message(surface, {.preflight = false});
-  EXPECT_NE(message.find("TetGen (switches \"pYq1.5/10AQ\""), std::string::npos) << message;
+  // The first of the two runs (the background of the size field) is the one that fails.
+  EXPECT_NE(message.find("TetGen (switches \"pYq1.5/0AQ\""), std::string::npos) << message;
 }
 
 TEST(Tetrahedralize, TetGenCrashQuotesTetGensOutput) {

@@ -79,10 +79,37 @@ void to_tetgenio(const TetGenInput& input, tetgenio& io) {
     for (int k = 0; k < 3; ++k) facet.polygonlist[0].vertexlist[k] = static_cast<int>(input.triangles[t][k]);
     io.facetmarkerlist[t] = input.triangle_labels[t];
   }
+  if (!input.point_sizes.empty()) {
+    io.numberofpointmtrs = 1;
+    io.pointmtrlist = new REAL[input.point_sizes.size()];
+    std::copy(input.point_sizes.begin(), input.point_sizes.end(), io.pointmtrlist);
+  }
   // No region list: with -A TetGen then numbers every enclosed subdomain itself (1, 2,
   // ...).  Seeds would not do: several seeds in one subdomain split it arbitrarily (each
   // later seed keeps little more than the tetrahedron it lies in), and a subdomain is
   // bounded by several labels as soon as a surface carries inlet / outlet / wall ids.
+}
+
+// The background mesh of -m: points, tetrahedra and one size per point.
+void background_to_tetgenio(const TetGenBackground& background, tetgenio& io) {
+  const TetMesh& mesh = *background.mesh;
+  io.firstnumber = 0;
+  io.numberofpoints = static_cast<int>(mesh.points.size());
+  io.pointlist = new REAL[3 * mesh.points.size()];
+  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+    io.pointlist[3 * i] = mesh.points[i].x;
+    io.pointlist[3 * i + 1] = mesh.points[i].y;
+    io.pointlist[3 * i + 2] = mesh.points[i].z;
+  }
+  io.numberofcorners = 4;
+  io.numberoftetrahedra = static_cast<int>(mesh.tetrahedra.size());
+  io.tetrahedronlist = new int[4 * mesh.tetrahedra.size()];
+  for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
+    for (int k = 0; k < 4; ++k) io.tetrahedronlist[4 * t + k] = static_cast<int>(mesh.tetrahedra[t][k]);
+  }
+  io.numberofpointmtrs = 1;
+  io.pointmtrlist = new REAL[mesh.points.size()];
+  std::copy(background.sizes->begin(), background.sizes->end(), io.pointmtrlist);
 }
 
 // Copies TetGen's output as it is (indices rebased to 0).  Runs in the child, so it
@@ -188,7 +215,8 @@ class RecordReader {
 
 // ----- the child ------------------------------------------------------------------------
 
-[[noreturn]] void run_child(tetgenio& in, std::string switches, int result_fd, int output_fd, pid_t parent) {
+[[noreturn]] void run_child(tetgenio& in, tetgenio* background, std::string switches, int result_fd, int output_fd,
+                            pid_t parent) {
   // Die with the parent, and let crashes be crashes (an inherited handler could hide them).
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(kChildCouldNotWrite);
@@ -206,7 +234,7 @@ class RecordReader {
     // Never destroyed: the child _exit()s right after writing, and TetGen's own cleanup
     // is where crossing facets crash it.
     auto* out = new tetgenio;
-    tetrahedralize(switches.data(), &in, out);
+    tetrahedralize(switches.data(), &in, out, nullptr, background);
     const TetMesh mesh = from_tetgenio(*out);
     written = write_mesh(result_fd, mesh);
     exit_code = kChildSucceeded;
@@ -310,7 +338,8 @@ std::string quote_output(const std::string& output) {
 
 }  // namespace
 
-TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double timeout_seconds) {
+TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double timeout_seconds,
+                   const TetGenBackground& background) {
   if (input.points.size() > static_cast<std::size_t>(INT_MAX / 3) ||
       input.triangles.size() > static_cast<std::size_t>(INT_MAX / 3)) {
     throw Error("surface too large for TetGen: " + std::to_string(input.points.size()) + " points and " +
@@ -320,6 +349,18 @@ TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double
                           " surface triangles)";
   tetgenio in;
   to_tetgenio(input, in);
+  tetgenio background_io;
+  const bool has_background = background.mesh != nullptr && background.sizes != nullptr;
+  if (has_background) {
+    if (background.sizes->size() != background.mesh->points.size() ||
+        background.mesh->points.size() > static_cast<std::size_t>(INT_MAX / 3) ||
+        background.mesh->tetrahedra.size() > static_cast<std::size_t>(INT_MAX / 4)) {
+      throw Error(who + ": background mesh with " + std::to_string(background.mesh->points.size()) + " points, " +
+                  std::to_string(background.sizes->size()) + " sizes and " +
+                  std::to_string(background.mesh->tetrahedra.size()) + " tetrahedra cannot be given to TetGen");
+    }
+    background_to_tetgenio(background, background_io);
+  }
 
   Pipe result, output;
   // Whatever the parent has buffered would otherwise be written twice (by both processes).
@@ -332,7 +373,7 @@ TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double
   if (child.pid == 0) {
     ::close(result.read_end);
     ::close(output.read_end);
-    run_child(in, switches, result.write_end, output.write_end, parent);
+    run_child(in, has_background ? &background_io : nullptr, switches, result.write_end, output.write_end, parent);
   }
   result.close_write();
   output.close_write();

@@ -15,6 +15,14 @@ struct TetGenInput {
   std::vector<Vector3> points;
   std::vector<TriangleVertices> triangles;    // indices into points
   std::vector<std::int32_t> triangle_labels;  // TetGen facet markers
+  std::vector<double> point_sizes;            // empty, or one target edge length per point (-m)
+};
+
+// A background mesh for TetGen's -m: tetrahedra covering the domain with a target edge length
+// at every point, which TetGen interpolates at the points it inserts.
+struct TetGenBackground {
+  const TetMesh* mesh = nullptr;
+  const std::vector<double>* sizes = nullptr;
 };
 
 // Runs tetrahedralize(switches) on `input` in a forked child process, so that TetGen's
@@ -25,6 +33,7 @@ struct TetGenInput {
 // facet markers.  Throws Error, naming the switches, when TetGen reports an error, is killed by
 // a signal, exits abnormally, produces no or malformed output, or runs longer than
 // `timeout_seconds` (the child is then killed).
-TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double timeout_seconds);
+TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double timeout_seconds,
+                   const TetGenBackground& background = {});
 
 }  // namespace anatomesh::volume_detail

@@ -16,6 +16,8 @@
 #include "anatomesh/verification/self_intersection.h"
 #include "anatomesh/verification/surface_check.h"
 #include "region_labels.h"
+#include "size_field.h"
+#include "sliver_repair.h"
 #include "tetgen_process.h"
 
 namespace anatomesh {
@@ -23,8 +25,15 @@ namespace {
 
 using volume_detail::TetGenInput;
 
-// The crossing pairs named in a refusal.
+// The crossing pairs named in a refusal's message; the offending-triangle list holds up to
+// kListedPairs of them (enough for any surface a user would repair by looking at it).
 constexpr std::size_t kReportedPairs = 10;
+constexpr std::size_t kListedPairs = 100000;
+// Depth bands of the size report: one mean surface size wide, this many at most.
+constexpr std::size_t kSizeBandCount = 12;
+// Sizes capped by a volume bound are this fraction of the regular tetrahedron's edge: Delaunay
+// tetrahedra of mean edge h are far from regular, and TetGen's -a must still hold.
+constexpr double kVolumeCapMargin = 0.7;
 
 std::string number_text(double value) {
   char text[64];
@@ -48,6 +57,25 @@ void check_options(const VolumeOptions& options) {
   if (!std::isfinite(options.timeout_seconds) || !(options.timeout_seconds > 0.0)) {
     refuse("timeout_seconds", options.timeout_seconds, "a positive number of seconds");
   }
+  if (!(options.gradation == 0.0 || (options.gradation >= 1.0 && options.gradation <= 10.0))) {
+    refuse("gradation", options.gradation, "0 (off) or a growth factor in [1, 10]");
+  }
+  if (options.optimization_level < 0 || options.optimization_level > 10) {
+    refuse("optimization_level", options.optimization_level, "an integer in [0, 10]");
+  }
+}
+
+void check_surface_sizes(const SurfaceMesh& surface, const std::vector<double>& sizes) {
+  if (sizes.size() != surface.vertex_slot_count()) {
+    throw Error("VolumeOptions.surface_sizes has " + std::to_string(sizes.size()) + " values for a surface of " +
+                std::to_string(surface.vertex_slot_count()) + " vertex slots");
+  }
+  for (std::uint32_t v = 0; v < sizes.size(); ++v) {
+    if (surface.is_vertex_alive(VertexId(v)) && !(std::isfinite(sizes[v]) && sizes[v] > 0.0)) {
+      throw Error("VolumeOptions.surface_sizes: the size at vertex " + std::to_string(v) + " is " + number_text(sizes[v]) +
+                  "; sizes must be positive millimetres");
+    }
+  }
 }
 
 // A number as TetGen's switch parser reads it: it accepts only digits and '.' after -q
@@ -64,11 +92,15 @@ std::string switch_number(double value) {
 // p: the input is a piecewise linear complex; Y: no Steiner points on it (the surface is
 // kept exactly); q<ratio>/<dihedral>: quality refinement; a<volume>: volume bound (-a
 // also accepts an exponent); A: number the enclosed subdomains; Q: quiet.
-std::string make_switches(const VolumeOptions& options) {
+// m: refine to the sizes of the background mesh (second run of a graded mesh); O<level>:
+// TetGen's optimisation level, written only when it is not TetGen's default 2.
+std::string make_switches(const VolumeOptions& options, bool sized) {
   std::string switches = "pY";
   if (options.quality > 0.0) {
     switches += "q" + switch_number(options.quality) + "/" + switch_number(options.min_dihedral_deg);
   }
+  if (sized) switches += "m";
+  if (options.optimization_level != 2) switches += "O" + std::to_string(options.optimization_level);
   if (options.max_volume_mm3 > 0.0) {
     char text[64];
     std::snprintf(text, sizeof(text), "a%.9g", options.max_volume_mm3);
@@ -93,6 +125,29 @@ std::string id_list(const std::vector<std::uint32_t>& ids) {
 // problems are listed together, so one round of repair can address them all.
 void preflight(const SurfaceMesh& surface, const Logger& logger) {
   const SurfaceCheckReport check = check_surface(surface);
+  std::vector<std::uint32_t> problems_of(surface.triangle_slot_count(), 0);
+  auto mark = [&](std::uint32_t t, std::uint32_t problem) {
+    if (t < problems_of.size()) problems_of[t] |= problem;
+  };
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (!surface.is_triangle_alive(TriangleId(t))) continue;
+    for (int i = 0; i < 3; ++i) {
+      if (!surface.opposite(SurfaceMesh::corner(TriangleId(t), i)).valid()) mark(t, kProblemOpenEdge);
+    }
+  }
+  if (!check.non_manifold_vertex_examples.empty()) {
+    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+      if (!surface.is_triangle_alive(TriangleId(t))) continue;
+      for (std::uint32_t v : surface.triangle(TriangleId(t))) {
+        if (std::find(check.non_manifold_vertex_examples.begin(), check.non_manifold_vertex_examples.end(), v) !=
+            check.non_manifold_vertex_examples.end()) {
+          mark(t, kProblemNonManifoldVertex);
+        }
+      }
+    }
+  }
+  for (std::uint32_t t : check.degenerate_triangle_examples) mark(t, kProblemDegenerate);
+  for (std::uint32_t t : check.duplicate_triangle_examples) mark(t, kProblemDuplicate);
   std::vector<std::string> problems;
   if (check.boundary_edge_count > 0) {
     problems.push_back("it is not closed: " + std::to_string(check.boundary_edge_count) +
@@ -119,17 +174,28 @@ void preflight(const SurfaceMesh& surface, const Logger& logger) {
                        " duplicate triangles (the same three vertices as another), e.g. triangles " +
                        id_list(check.duplicate_triangle_examples));
   }
-  const SelfIntersectionReport crossings = find_self_intersections(surface, kReportedPairs);
+  const SelfIntersectionReport crossings = find_self_intersections(surface, kListedPairs);
+  for (const auto& [a, b] : crossings.pairs) {
+    mark(a, kProblemSelfIntersection);
+    mark(b, kProblemSelfIntersection);
+  }
   if (crossings.intersecting_pair_count > 0) {
     std::string pairs;
-    for (const auto& [a, b] : crossings.pairs) pairs += (pairs.empty() ? "" : ", ") + std::to_string(a) + " and " + std::to_string(b);
+    for (std::size_t i = 0; i < crossings.pairs.size() && i < kReportedPairs; ++i) {
+      pairs += (pairs.empty() ? "" : ", ") + std::to_string(crossings.pairs[i].first) + " and " +
+               std::to_string(crossings.pairs[i].second);
+    }
     problems.push_back(std::to_string(crossings.intersecting_pair_count) +
                        " pairs of intersecting triangles, e.g. triangles " + pairs);
   }
   if (!problems.empty()) {
     std::string message = "surface cannot be tetrahedralized: ";
     for (std::size_t i = 0; i < problems.size(); ++i) message += (i ? "; " : "") + problems[i];
-    throw Error(message);
+    std::vector<SurfaceRejectedError::Triangle> offending;
+    for (std::uint32_t t = 0; t < problems_of.size(); ++t) {
+      if (problems_of[t] != 0) offending.push_back({t, problems_of[t]});
+    }
+    throw SurfaceRejectedError(message, std::move(offending));
   }
   if (!check.outward) {
     logger.warning("surface is not oriented outwards (a closed component has negative volume); meshing anyway");
@@ -137,7 +203,8 @@ void preflight(const SurfaceMesh& surface, const Logger& logger) {
 }
 
 // The live triangles with the referenced vertices renumbered densely in slot order.
-TetGenInput make_input(const SurfaceMesh& surface, std::vector<std::uint32_t>& input_triangle_ids) {
+TetGenInput make_input(const SurfaceMesh& surface, std::vector<std::uint32_t>& input_triangle_ids,
+                       const std::vector<double>& surface_sizes) {
   TetGenInput input;
   std::vector<std::uint32_t> renumbered(surface.vertex_slot_count(), SurfaceMesh::kNoVertex);
   for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
@@ -148,6 +215,7 @@ TetGenInput make_input(const SurfaceMesh& surface, std::vector<std::uint32_t>& i
     if (renumbered[v] == SurfaceMesh::kNoVertex) continue;
     renumbered[v] = static_cast<std::uint32_t>(input.points.size());
     input.points.push_back(surface.position(VertexId(v)));
+    if (!surface_sizes.empty()) input.point_sizes.push_back(surface_sizes[v]);
   }
   for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
     if (!surface.is_triangle_alive(TriangleId(t))) continue;
@@ -248,6 +316,28 @@ void warn_about_unmet_bounds(const TetQualityReport& quality, const VolumeOption
 
 }  // namespace
 
+std::vector<double> mean_incident_edge_lengths(const SurfaceMesh& surface) {
+  std::vector<double> length_sum(surface.vertex_slot_count(), 0.0);
+  std::vector<std::uint32_t> edge_count(surface.vertex_slot_count(), 0);
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (!surface.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = surface.triangle(TriangleId(t));
+    for (int i = 0; i < 3; ++i) {
+      // Each interior edge is seen from both of its triangles, a boundary edge once: both ends
+      // count it the same number of times, so the mean is still over the vertex's edges.
+      const double length = distance(surface.position(VertexId(v[i])), surface.position(VertexId(v[(i + 1) % 3])));
+      for (std::uint32_t end : {v[i], v[(i + 1) % 3]}) {
+        length_sum[end] += length;
+        edge_count[end] += 1;
+      }
+    }
+  }
+  for (std::uint32_t v = 0; v < length_sum.size(); ++v) {
+    length_sum[v] = edge_count[v] > 0 ? length_sum[v] / edge_count[v] : 0.0;
+  }
+  return length_sum;
+}
+
 TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& options, VolumeReport* report,
                                const Logger& logger) {
   const Stopwatch stopwatch;
@@ -256,18 +346,69 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
     throw Error("surface cannot be tetrahedralized: it has " + std::to_string(surface.triangle_count()) +
                 " triangles (a closed surface needs at least 4)");
   }
+  if (!options.surface_sizes.empty()) check_surface_sizes(surface, options.surface_sizes);
   if (options.preflight) preflight(surface, logger);
 
-  std::vector<std::uint32_t> triangle_ids;
-  TetGenInput input = make_input(surface, triangle_ids);
-  const std::string switches = make_switches(options);
-  logger.info("tetrahedralizing " + std::to_string(input.triangles.size()) + " triangles with TetGen -" + switches);
+  // The size field needs interior points to carry it, which only quality refinement makes.
+  const bool graded = options.gradation > 0.0 && options.quality > 0.0;
+  if (options.gradation > 0.0 && !graded) logger.info("volume gradation ignored: quality refinement is off (quality 0)");
+  const std::vector<double> slot_sizes =
+      graded ? (options.surface_sizes.empty() ? mean_incident_edge_lengths(surface) : options.surface_sizes) : std::vector<double>{};
 
-  const Stopwatch tetgen_stopwatch;
-  TetMesh raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds);
-  const double tetgen_seconds = tetgen_stopwatch.seconds();
+  std::vector<std::uint32_t> triangle_ids;
+  TetGenInput input = make_input(surface, triangle_ids, slot_sizes);
+  const std::string switches = make_switches(options, graded);
+  double tetgen_seconds = 0.0;
+  double first_pass_seconds = 0.0;
+  std::size_t background_point_count = 0;
+  TetMesh raw;
+  if (graded) {
+    // First run: TetGen's own quality mesh, whose points carry the grown size field.
+    VolumeOptions first = options;
+    first.min_dihedral_deg = 0.0;
+    first.optimization_level = 2;
+    first.max_volume_mm3 = 0.0;
+    const std::string first_switches = make_switches(first, false);
+    logger.info("tetrahedralizing " + std::to_string(input.triangles.size()) + " triangles with TetGen -" + first_switches +
+                " for the background of the size field");
+    TetGenInput unsized = input;
+    unsized.point_sizes.clear();
+    const Stopwatch first_stopwatch;
+    const TetMesh background = adopt_tetgen_output(
+        volume_detail::run_tetgen(unsized, first_switches, options.timeout_seconds), input, triangle_ids, first_switches, logger);
+    first_pass_seconds = first_stopwatch.seconds();
+    volume_detail::SizeField field = volume_detail::grow_size_field(background, input.point_sizes, options.gradation);
+    if (options.max_volume_mm3 > 0.0) {
+      // -m refuses splits closer to a point than its size, so sizes larger than the volume
+      // bound allows would keep TetGen from meeting it: cap them at the edge of the regular
+      // tetrahedron of that volume (V = h³ / (6·sqrt 2)), with a margin for irregular shapes.
+      const double largest = kVolumeCapMargin * std::cbrt(6.0 * std::sqrt(2.0) * options.max_volume_mm3);
+      for (double& size : field.sizes) size = std::min(size, largest);
+      for (double& size : input.point_sizes) size = std::min(size, largest);
+    }
+    background_point_count = background.points.size();
+    logger.info("size field grown with gradation " + number_text(options.gradation) + " over " +
+                std::to_string(background.points.size()) + " points; tetrahedralizing again with TetGen -" + switches);
+    const Stopwatch second_stopwatch;
+    raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds, {&background, &field.sizes});
+    tetgen_seconds = first_pass_seconds + second_stopwatch.seconds();
+  } else {
+    logger.info("tetrahedralizing " + std::to_string(input.triangles.size()) + " triangles with TetGen -" + switches);
+    const Stopwatch tetgen_stopwatch;
+    raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds);
+    tetgen_seconds = tetgen_stopwatch.seconds();
+  }
   TetMesh mesh = adopt_tetgen_output(std::move(raw), input, triangle_ids, switches, logger);
   volume_detail::label_regions(mesh, input, surface, logger);
+  volume_detail::SliverRepairReport slivers;
+  if (options.repair_slivers && options.quality > 0.0 && options.min_dihedral_deg > 0.0) {
+    slivers = volume_detail::repair_slivers(mesh, input.points.size(), options.min_dihedral_deg, options.quality);
+    if (slivers.below_target_before > 0) {
+      logger.info("sliver repair: " + std::to_string(slivers.below_target_before) + " -> " +
+                  std::to_string(slivers.below_target_after) + " tetrahedra below " + number_text(options.min_dihedral_deg) +
+                  " degrees, " + std::to_string(slivers.moved_point_count) + " interior points moved");
+    }
+  }
   if (const std::string problem = mesh.validate(); !problem.empty()) {
     throw Error("TetGen (switches \"" + switches + "\") produced an invalid mesh: " + problem);
   }
@@ -277,8 +418,26 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
     report->tetgen_switches = switches;
     report->quality = quality;
     report->tetgen_seconds = tetgen_seconds;
+    report->first_pass_seconds = first_pass_seconds;
     report->surface_triangle_count = input.triangles.size();
     report->steiner_point_count = mesh.points.size() - input.points.size();
+    report->background_point_count = background_point_count;
+    report->below_dihedral_target_before = slivers.below_target_before;
+    report->below_dihedral_target_after = slivers.below_target_after;
+    report->sliver_points_moved = slivers.moved_point_count;
+    report->gradation = graded ? options.gradation : 0.0;
+    report->size_bands.clear();
+    if (graded && !input.point_sizes.empty()) {
+      const auto [smallest, largest] = std::minmax_element(input.point_sizes.begin(), input.point_sizes.end());
+      double sum = 0.0;
+      for (double size : input.point_sizes) sum += size;
+      report->surface_size_min_mm = *smallest;
+      report->surface_size_max_mm = *largest;
+      report->surface_size_mean_mm = sum / static_cast<double>(input.point_sizes.size());
+      // The finished mesh's own depths and targets, from the same propagation.
+      const volume_detail::SizeField field = volume_detail::grow_size_field(mesh, input.point_sizes, options.gradation);
+      report->size_bands = volume_detail::measure_size_bands(mesh, field, report->surface_size_mean_mm, kSizeBandCount);
+    }
     report->seconds = stopwatch.seconds();
   }
   logger.info("TetGen made " + std::to_string(mesh.tetrahedra.size()) + " tetrahedra on " +

@@ -5,10 +5,12 @@
 
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/features/detect_features.h"
+#include "anatomesh/reconstruction/reconstruct.h"
 #include "anatomesh/simplification/simplify.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/verification/hausdorff.h"
 #include "anatomesh/verification/quality.h"
+#include "anatomesh/mesh_io/volume_io.h"
 #include "anatomesh/verification/volume_boundary.h"
 #include "anatomesh/verification/surface_check.h"
 #include "anatomesh/volume/tetrahedralize.h"
@@ -21,7 +23,9 @@ nlohmann::json to_json(const TetQualityReport& report);
 nlohmann::json to_json(const Histogram& histogram);
 nlohmann::json to_json(const SmoothingReport& report);
 nlohmann::json to_json(const ExtractionReport& report);
+nlohmann::json to_json(const ReconstructionReport& report);
 nlohmann::json to_json(const VolumeReport& report);
+nlohmann::json to_json(const OpenFoamReport& report);
 nlohmann::json to_json(const FeatureReport& report);
 nlohmann::json to_json(const SimplifyReport& report);
 nlohmann::json to_json(const HausdorffReport& report);

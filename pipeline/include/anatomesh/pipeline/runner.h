@@ -13,8 +13,11 @@
 #include "anatomesh/core/logger.h"
 #include "anatomesh/core/surface_mesh.h"
 #include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/mesh_io/volume_io.h"
+#include "anatomesh/metric/geometric_metric.h"
 #include "anatomesh/phantoms/phantoms.h"
 #include "anatomesh/pipeline/config.h"
+#include "anatomesh/reconstruction/reconstruct.h"
 #include "anatomesh/simplification/simplify.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/volume/tetrahedralize.h"
@@ -52,6 +55,11 @@ ExtractionOptions extraction_options(const CaseConfig& config, const Image& imag
 SmoothingOptions smoothing_options(const CaseConfig& config);
 SimplifyOptions simplify_options(const CaseConfig& config);
 VolumeOptions volume_options(const CaseConfig& config);
+// Names of face ids and regions (volume.face_names, volume.region_names: "ID=NAME" entries).
+VolumeWriteOptions volume_write_options(const CaseConfig& config);
+ReconstructionOptions reconstruction_options(const CaseConfig& config);
+// The metric section's options, without metric.size_file (run_metric_stage reads that file).
+MetricOptions metric_options(const CaseConfig& config);
 
 // A stage that broke its promise: the message, plus the measurements that show it.
 struct StageFailure : Error {
@@ -67,6 +75,25 @@ void require_closed_outward(const nlohmann::json& checks, const std::string& sta
 // subcommands both run them. The simplify stage throws StageFailure when a promise is broken.
 nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, const Logger& logger);
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger);
+// The volume stage, as the runner and the `volume` subcommand both run it: caps the open ends
+// (volume.cap_open_ends; `surface` becomes the capped surface), takes the surface sizes from
+// volume.surface_metric, tetrahedralizes, and checks the boundary and validity; the report goes
+// to stage_json.  A surface the pre-flight check refuses throws SurfaceRejectedError.
+TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger);
+// The metric stage, as the runner and the `metric` subcommand both run it: the geometric metric
+// of a compact copy of `surface` (the .sol's vertex i is that copy's vertex i, so it is returned
+// with the field), with metric.size_file intersected; sizes, anisotropy and times go to stage_json.
+struct MetricStageResult {
+  SurfaceMesh surface;
+  MetricField field;
+};
+MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json,
+                                   const Logger& logger);
+// The triangles `error` names, written to `path` (.vtp) for the user to inspect.
+void write_preflight_findings(const SurfaceMesh& surface, const SurfaceRejectedError& error, const std::filesystem::path& path);
+// The surface stage of a point-cloud input (the reconstruct section), as the runner and the
+// `reconstruct` subcommand both run it: the reconstruction report and the surface checks.
+nlohmann::json run_reconstruct_stage(SurfaceMesh& surface, PointCloud cloud, const CaseConfig& config, const Logger& logger);
 
 // SHA-256 of a file (or of every file of a folder, in name order), lowercase hex.
 std::string sha256_file(const std::filesystem::path& path);

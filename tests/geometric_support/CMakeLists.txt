@@ -1,0 +1,2 @@
+anatomesh_add_test(geometric_support_tests SOURCES geometric_support_test.cpp
+  LIBRARIES anatomesh_support anatomesh_features anatomesh_mesh_io)
