@@ -9,6 +9,7 @@
 #include <exception>
 #include <string>
 
+#include "bench_input.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/features/detect_features.h"
@@ -38,18 +39,7 @@ int main(int argc, char** argv) {
   for (int i = first + 1; i < argc; ++i) {
     try {
       const std::string name = argv[i];
-      const bool image = name.ends_with(".mhd") || name.ends_with(".mha") || name.ends_with(".nii") || name.ends_with(".nii.gz") ||
-                         name.ends_with(".nrrd") || name.ends_with(".nhdr");
-      SurfaceMesh mesh;
-      if (image) {
-        const Image volume = read_image(name);
-        ExtractionOptions extraction;
-        for (std::int32_t label = 1; label < 256; ++label) extraction.labels.push_back(label);
-        mesh = extract_surface(volume, extraction);
-        smooth_taubin(mesh, {});
-      } else {
-        mesh = read_surface(name);
-      }
+      SurfaceMesh mesh = bench::read_bench_surface(name);
       // The stage's own steps, timed one by one (compute_metric runs the same sequence).
       const double diagonal = mesh.bounding_box_diagonal();
       const Stopwatch total;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <exception>
 
+#include "bench_input.h"
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/image_io/image_io.h"
 #include "anatomesh/mesh_io/surface_io.h"
@@ -29,18 +30,7 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     try {
       const std::string name = argv[i];
-      const bool image = name.ends_with(".mhd") || name.ends_with(".mha") || name.ends_with(".nii") || name.ends_with(".nii.gz") ||
-                         name.ends_with(".nrrd") || name.ends_with(".nhdr");
-      SurfaceMesh mesh;
-      if (image) {
-        const Image volume = read_image(name);
-        ExtractionOptions extraction;
-        for (std::int32_t label = 1; label < 256; ++label) extraction.labels.push_back(label);
-        mesh = extract_surface(volume, extraction);
-        smooth_taubin(mesh, {});
-      } else {
-        mesh = read_surface(name);
-      }
+      SurfaceMesh mesh = bench::read_bench_surface(name);
       const SurfaceMesh input = mesh;
       const auto np = mesh.vertex_count(), ne = mesh.triangle_count();
       const int passes = std::getenv("PASSES") ? std::atoi(std::getenv("PASSES")) : 4;

@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
   SectionFlags phantom_flags(*phantom, "phantom", {"shape"});
 
   // surface
-  auto* surface = app.add_subcommand("surface", "Extract a closed, outward surface from a label map or grey image");
+  auto* surface = app.add_subcommand("surface", "Extract a closed, outward surface from a label map, grey image, slice stack or slice contours");
   std::string surface_input;
   std::string surface_output;
   std::optional<std::string> surface_report;

@@ -16,21 +16,10 @@ using anatomesh::testing::TemporaryDirectory;
 using anatomesh::testing::read_text_file;
 using anatomesh::testing::write_text_file;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using anatomesh::testing::CommandResult;
 
 CommandResult run_cli(const std::string& arguments, const std::filesystem::path& directory) {
-  const std::string command = "cd '" + directory.string() + "' && '" + ANATOMESH_CLI + "' " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return anatomesh::testing::run_in_directory(ANATOMESH_CLI, arguments, directory);
 }
 
 TEST(Cli, HelpListsTheSubcommands) {

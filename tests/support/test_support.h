@@ -27,6 +27,13 @@ class TemporaryDirectory {
   std::filesystem::path path_;
 };
 
+// A command line run in `directory` through the shell, its stdout and stderr together.
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+CommandResult run_in_directory(const std::string& program, const std::string& arguments, const std::filesystem::path& directory);
+
 // ../shared/data/<relative>, or an empty path when that file is absent (then GTEST_SKIP).
 std::filesystem::path shared_data(const std::string& relative);
 

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <string>
 
+#include "anatomesh/core/disjoint_sets.h"
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
 #include "support_data.h"
@@ -22,26 +23,6 @@ std::string format_vector(const Vector3& p) {
 
 bool is_finite(const Vector3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-// Union-find over corners, to group the corners of a vertex into sectors.
-class CornerSets {
- public:
-  explicit CornerSets(std::size_t count) : parent_(count) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  std::uint32_t find(std::uint32_t c) {
-    while (parent_[c] != c) {
-      parent_[c] = parent_[parent_[c]];
-      c = parent_[c];
-    }
-    return c;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
 
 // Interior angle of a triangle at `at`, between the edges towards `p` and `q`.
 double corner_angle(const Vector3& at, const Vector3& p, const Vector3& q) {
@@ -300,7 +281,7 @@ GeometricSupport GeometricSupport::build(const SurfaceMesh& mesh, const SupportO
   }
 
   // ----- sectors: corners of a vertex joined across interior edges that are not ridges -----
-  CornerSets sectors(corner_slots);
+  DisjointSets sectors(corner_slots);
   SupportReport& report = data->report;
   for (std::uint32_t c = 0; c < corner_slots; ++c) {
     if (!m.is_triangle_alive(SurfaceMesh::triangle_of(Corner(c)))) continue;

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <vector>
 
+#include "anatomesh/core/disjoint_sets.h"
 #include "anatomesh/core/surface_mesh.h"
 
 namespace anatomesh::verification_detail {
@@ -27,31 +28,5 @@ inline LiveTriangles live_triangles(const SurfaceMesh& mesh) {
   return live;
 }
 
-// Union-find with path halving and union by size.
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t count) : parent_(count), size_(count, 1) {
-    std::iota(parent_.begin(), parent_.end(), std::uint32_t{0});
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> size_;
-};
 
 }  // namespace anatomesh::verification_detail

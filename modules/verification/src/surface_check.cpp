@@ -16,7 +16,6 @@
 namespace anatomesh {
 namespace {
 
-using verification_detail::DisjointSets;
 
 constexpr std::uint32_t kUnset = 0xffffffffu;
 
