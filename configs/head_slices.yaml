@@ -1,10 +1,11 @@
 # A real CT slice stack: VTK's "headsq" quarter head, 93 raw int16 slices of 64x64 pixels named by
 # a detached NRRD header (3.2 x 3.2 mm pixels, slices 1.5 mm apart), read as a slice stack.
-# Two cases: the skull (bone, iso 1150) as a closed surface, and the skin (iso 500) smoothed and
-# down to tetrahedra. The skull is left as extracted: its walls are one or two voxels thin, and
-# Taubin smoothing makes 10-20 pairs of their triangles cross (measured at 5-30 iterations),
-# which the volume pre-flight refuses. The path assumes the shared data folder beside the
-# repository.
+# Two cases: the skull (bone, iso 1150) as a closed, smoothed surface, and the skin (iso 500)
+# smoothed and down to tetrahedra. The skull's walls are one or two voxels thin: 30 Taubin
+# iterations make some of their triangles cross, and smoothing puts those 15 vertices back to their
+# extracted positions (smooth.prevent_self_intersections). Add volume to the skull's stages for
+# its tetrahedra (measured: 329,469 tetrahedra in 198 s; the thin walls give slivers, min dihedral
+# 0.28 deg). The path assumes the shared data folder beside the repository.
 input: ../../shared/data/slices/vtkdata_headsq/quarter.nhdr
 input_kind: slices
 surface:
@@ -18,7 +19,7 @@ volume:
   timeout_seconds: 1800
 cases:
   - name: head_skull
-    stages: [surface]
+    stages: [surface, smooth]
     surface: {threshold: 1150}
     output: {surface_files: [skull.vtp, skull.stl]}
   - name: head_skin

@@ -40,7 +40,7 @@ void expect_closed_manifold_outward(const nlohmann::json& checks) {
 }
 
 // The done-when of issue 7: the CT head slice stack (93 raw slices named by a NRRD header) gives
-// a closed skull, through configs/head_slices.yaml (its first case).
+// a closed, smoothed skull, through configs/head_slices.yaml (its first case).
 TEST(SliceInput, HeadStackConfigGivesAClosedSkull) {
   if (testing::shared_data("slices/vtkdata_headsq/quarter.nhdr").empty()) GTEST_SKIP() << "../shared/data is absent";
   const TemporaryDirectory folder;
@@ -55,6 +55,12 @@ TEST(SliceInput, HeadStackConfigGivesAClosedSkull) {
   EXPECT_FALSE(read["slices"]["interpolated"].get<bool>());  // 1.5 mm slices under 3.2 mm pixels are not thick
   expect_closed_manifold_outward(result.report["stages"][1]["checks"]);
   EXPECT_EQ(result.report["stages"][1]["checks"]["components"].get<int>(), 1);
+  // Smoothing the one-voxel walls made triangles cross; the smoothing stage puts them back.
+  const auto& smoothed = result.report["stages"][2];
+  ASSERT_EQ(smoothed["stage"].get<std::string>(), "smooth");
+  expect_closed_manifold_outward(smoothed["checks"]);
+  EXPECT_EQ(smoothed["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
+  EXPECT_GT(smoothed["smoothing"]["reverted_vertex_count"].get<std::size_t>(), 0u);
   const SurfaceMesh skull = read_surface(folder / "head_skull/skull.vtp");
   const auto box = skull.bounding_box();
   // A skull: well over 100 mm across in the slice plane, and spanning most of the 138 mm stack.
