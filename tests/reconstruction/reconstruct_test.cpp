@@ -2,10 +2,12 @@
 // fail with a clear message.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
 #include <numbers>
+#include <thread>
 
 #include "anatomesh/reconstruction/reconstruct.h"
 #include "anatomesh/verification/hausdorff.h"
@@ -80,6 +82,19 @@ TEST(Reconstruct, PoissonOnATorusScanIsClosedWithGenusOne) {
   EXPECT_TRUE(report.normals_estimated);
   EXPECT_TRUE(report.holes.empty());
   EXPECT_LT(hausdorff(mesh, truth), 0.01 * truth.bounding_box_diagonal());
+}
+
+// CGAL's default random generator is seeded from the clock; two runs a second apart used to give
+// different Poisson surfaces (the torus above measured 0.58-0.78 mm run to run).
+TEST(Reconstruct, SameCloudGivesTheSameSurfaceOnEveryRun) {
+  const PointCloud cloud = sphere_scan(3000);
+  const ReconstructionOptions options{.method = ReconstructionMethod::kPoisson};
+  const SurfaceMesh first = reconstruct_surface(cloud, options);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  const SurfaceMesh second = reconstruct_surface(cloud, options);
+  ASSERT_EQ(first.vertex_count(), second.vertex_count());
+  ASSERT_EQ(first.triangle_count(), second.triangle_count());
+  for (std::uint32_t v = 0; v < first.vertex_slot_count(); ++v) EXPECT_EQ(first.position(VertexId(v)), second.position(VertexId(v)));
 }
 
 TEST(Reconstruct, ScaleConvertsMetresToMillimetres) {

@@ -2,6 +2,7 @@
 // with MST orientation (Hoppe et al. 1992).  One translation unit for all of it: these share the
 // kd-tree headers, so together they cost little more to compile than one of them.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Random.h>
 #include <CGAL/compute_average_spacing.h>
 #include <CGAL/grid_simplify_point_set.h>
 #include <CGAL/jet_estimate_normals.h>
@@ -46,16 +47,18 @@ void from_cgal(const std::vector<PointWithNormal>& source, std::size_t end, std:
 
 }  // namespace
 
+void seed_cgal_random() { CGAL::get_default_random() = CGAL::Random(0); }
+
 double average_spacing(const std::vector<Vector3>& points, int neighbors) {
   const std::vector<PointWithNormal> cgal_points = to_cgal(points, {});
-  return CGAL::compute_average_spacing<CGAL::Parallel_if_available_tag>(
+  return CGAL::compute_average_spacing<CGAL::Sequential_tag>(
       cgal_points, static_cast<unsigned int>(neighbors), CGAL::parameters::point_map(PointMap()));
 }
 
 std::size_t remove_outliers(std::vector<Vector3>& points, std::vector<Vector3>& normals, int neighbors, double percentage,
                             double distance_threshold) {
   std::vector<PointWithNormal> cgal_points = to_cgal(points, normals);
-  const auto first_removed = CGAL::remove_outliers<CGAL::Parallel_if_available_tag>(
+  const auto first_removed = CGAL::remove_outliers<CGAL::Sequential_tag>(
       cgal_points, static_cast<unsigned int>(neighbors),
       CGAL::parameters::point_map(PointMap()).threshold_percent(percentage).threshold_distance(distance_threshold));
   const auto kept = static_cast<std::size_t>(first_removed - cgal_points.begin());
@@ -76,7 +79,7 @@ std::size_t grid_simplify(std::vector<Vector3>& points, std::vector<Vector3>& no
 std::size_t estimate_oriented_normals(std::vector<Vector3>& points, std::vector<Vector3>& normals, int neighbors) {
   std::vector<PointWithNormal> cgal_points = to_cgal(points, {});
   const auto parameters = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
-  CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(cgal_points, static_cast<unsigned int>(neighbors), parameters);
+  CGAL::jet_estimate_normals<CGAL::Sequential_tag>(cgal_points, static_cast<unsigned int>(neighbors), parameters);
   // The MST propagates one orientation from the point of largest z (oriented +z) along the
   // Riemannian graph of k neighbours; points in pieces the graph does not connect stay unoriented.
   const auto first_unoriented = CGAL::mst_orient_normals(cgal_points, static_cast<unsigned int>(neighbors), parameters);

@@ -14,6 +14,11 @@ namespace anatomesh::reconstruction_detail {
 
 // ----- cgal_point_processing.cpp ------------------------------------------------------------
 // Mean over the points of the distance to their k nearest neighbours (CGAL compute_average_spacing).
+// CGAL's default random generator is seeded from the clock (the Poisson mesher and the
+// reconstructions draw from it): reseeding it once per reconstruction makes a cloud give the same
+// surface on every run, as a report with hashed inputs promises.
+void seed_cgal_random();
+
 double average_spacing(const std::vector<Vector3>& points, int neighbors);
 // CGAL remove_outliers, see ReconstructionOptions; keeps `normals` (empty or parallel) in step.
 // Returns the number of points removed.

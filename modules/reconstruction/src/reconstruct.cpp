@@ -105,6 +105,7 @@ SurfaceMesh reconstruct_surface(PointCloud cloud, const ReconstructionOptions& o
                                 const Logger& logger) {
   const std::string& source = cloud.source;
   check_options(options, source);
+  seed_cgal_random();
   ReconstructionReport report;
   report.method = std::string(reconstruction_method_name(options.method));
   report.input_points = cloud.positions.size();
