@@ -171,7 +171,8 @@ const std::vector<KeyDescriptor>& table() {
        "from the nearest surface vertex s, imposed by a second TetGen run (-m). 1 <= G <= 10; 0 = off (one run).", ""},
       {"volume", "surface_metric", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol with the target size at every surface vertex (scalar sizes in mm, or metric tensors, whose "
-       "smallest size is taken), in the surface's vertex order. Not given: the mean length of each vertex's edges.", ""},
+       "smallest size is taken), in the surface's vertex order. Not given: the field of the metric stage when the "
+       "case runs one, else the mean length of each vertex's edges.", ""},
       {"volume", "optimization_level", ValueType::kInteger, "", std::int64_t{2}, 0, 10, {},
        "TetGen -O: effort of its flip and smoothing optimisation against slivers (TetGen's default 2).", ""},
       {"volume", "repair_slivers", ValueType::kBool, "", true, 0, 0, {},

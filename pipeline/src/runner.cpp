@@ -342,11 +342,10 @@ double largest_eigenvalue(const SymmetricMatrix3& m) {
 // Sizes at the vertex slots of `surface`: its first `metric_vertex_count` vertices from the
 // .sol (a scalar size, or the smallest size 1/sqrt(lambda_max) of a tensor), the others (cap
 // points) from their edge lengths.
-std::vector<double> sizes_from_metric(const std::filesystem::path& path, const SurfaceMesh& surface,
+std::vector<double> sizes_from_metric(const VertexSolution& solution, const std::string& source, const SurfaceMesh& surface,
                                       std::size_t metric_vertex_count) {
-  const VertexSolution solution = read_medit_solution(path);
   if (solution.size() != metric_vertex_count || surface.vertex_slot_count() != surface.vertex_count()) {
-    throw Error(path.string() + ": volume.surface_metric has " + std::to_string(solution.size()) + " values for a surface of " +
+    throw Error(source + " has " + std::to_string(solution.size()) + " values for a surface of " +
                 std::to_string(metric_vertex_count) + " vertices");
   }
   std::vector<double> sizes = mean_incident_edge_lengths(surface);
@@ -355,7 +354,7 @@ std::vector<double> sizes_from_metric(const std::filesystem::path& path, const S
                             ? solution.scalars[v]
                             : 1.0 / std::sqrt(largest_eigenvalue(solution.tensors[v]));
     if (!(std::isfinite(size) && size > 0.0)) {
-      throw Error(path.string() + ": the size at vertex " + std::to_string(v + 1) + " is not a positive length");
+      throw Error(source + ": the size at vertex " + std::to_string(v + 1) + " is not a positive length");
     }
     sizes[v] = size;
   }
@@ -371,7 +370,8 @@ VolumeWriteOptions volume_write_options(const CaseConfig& config) {
   return options;
 }
 
-TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
+TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger,
+                         const VertexSolution* computed_metric) {
   const std::size_t input_vertex_count = surface.vertex_count();
   if (config.get_bool("volume.cap_open_ends")) {
     std::int32_t largest_label = 0;
@@ -391,8 +391,15 @@ TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohman
   }
   VolumeOptions options = volume_options(config);
   if (config.has_value("volume.surface_metric")) {
-    options.surface_sizes = sizes_from_metric(resolve_path(config, config.get_string("volume.surface_metric")), surface,
+    const std::filesystem::path path = resolve_path(config, config.get_string("volume.surface_metric"));
+    options.surface_sizes = sizes_from_metric(read_medit_solution(path), path.string() + " (volume.surface_metric)", surface,
                                               input_vertex_count);
+    stage_json["size_source"] = "volume.surface_metric";
+  } else if (computed_metric) {
+    options.surface_sizes = sizes_from_metric(*computed_metric, "the metric stage's field", surface, input_vertex_count);
+    stage_json["size_source"] = "metric stage";
+  } else {
+    stage_json["size_source"] = "edge lengths";
   }
   VolumeReport volume_report;
   TetMesh volume = tetrahedralize_surface(surface, options, &volume_report, logger);
@@ -533,6 +540,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     if (have_surface && !config.is_set("stages")) std::erase(stages, "surface");
     TetMesh volume;
     bool have_volume = false;
+    std::optional<VertexSolution> metric_solution;  // the same field as a .sol, for the volume stage
     std::optional<MetricStageResult> metric;  // the metric stage's field and the surface it belongs to
     // What counts as inside, decided once: without labels or threshold it scans every voxel.
     const ExtractionOptions inside =
@@ -582,10 +590,14 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       } else if (stage == "metric") {
         if (!have_surface) throw Error("stage 'metric' needs a surface");
         metric = run_metric_stage(surface, config, stage_json, logger);
+        // The field belongs to the compacted copy (same geometry); the volume stage takes its
+        // sizes vertex by vertex, so it meshes that copy.
+        surface = metric->surface;
+        metric_solution = to_solution(metric->field);
       } else if (stage == "volume") {
         if (!have_surface) throw Error("stage 'volume' needs a surface");
         try {
-          volume = run_volume_stage(surface, config, stage_json, logger);
+          volume = run_volume_stage(surface, config, stage_json, logger, metric ? &*metric_solution : nullptr);
         } catch (const SurfaceRejectedError& rejected) {
           // The one file a failed case leaves besides report.json: what the user must repair.
           const std::filesystem::path findings = result.output_directory / "volume.preflight.vtp";

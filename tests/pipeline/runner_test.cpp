@@ -57,6 +57,26 @@ TEST(Runner, SpherePhantomEndToEnd) {
   EXPECT_NEAR(total, 4.0 / 3.0 * std::acos(-1.0) * 7.0 * 7.0 * 7.0, 0.1 * 1437.0);
 }
 
+// With a metric stage before it, the volume stage takes its surface sizes from the metric's field
+// (no file in between): the size field's surface sizes are the metric's.
+TEST(Runner, VolumeTakesItsSurfaceSizesFromTheMetricStage) {
+  testing::TemporaryDirectory folder;
+  const Config config = parse_config_text(
+      "name: sphere\nphantom: {shape: sphere, size: 20, spacing: [1, 1, 1]}\nsmooth: {iterations: 10}\n"
+      "stages: [surface, smooth, metric, volume]\nmetric: {hausdorff: 0.05, h_min: 0.8, h_max: 3}\n",
+      "inline.yaml", folder.path());
+  const CaseResult result = run_case(config.cases[0], null_logger());
+  ASSERT_TRUE(result.success) << result.error;
+  const auto& metric = result.report["stages"][3];
+  const auto& volume = result.report["stages"][4];
+  ASSERT_EQ(metric["stage"], "metric");
+  ASSERT_EQ(volume["stage"], "volume");
+  EXPECT_EQ(volume["size_source"], "metric stage");
+  EXPECT_NEAR(volume["volume"]["size_field"]["surface_size_min_mm"].get<double>(), metric["metric"]["size_min_mm"].get<double>(), 1e-9);
+  EXPECT_NEAR(volume["volume"]["size_field"]["surface_size_max_mm"].get<double>(), metric["metric"]["size_max_mm"].get<double>(), 1e-9);
+  EXPECT_TRUE(volume["boundary_matches_surface"].get<bool>());
+}
+
 TEST(Runner, BatchGoesOnPastAFailingCase) {
   testing::TemporaryDirectory folder;
   const Config config = parse_config_text(

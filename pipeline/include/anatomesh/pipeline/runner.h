@@ -13,6 +13,7 @@
 #include "anatomesh/core/logger.h"
 #include "anatomesh/core/surface_mesh.h"
 #include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/mesh_io/solution_io.h"
 #include "anatomesh/mesh_io/volume_io.h"
 #include "anatomesh/metric/geometric_metric.h"
 #include "anatomesh/phantoms/phantoms.h"
@@ -77,9 +78,12 @@ nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, 
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger);
 // The volume stage, as the runner and the `volume` subcommand both run it: caps the open ends
 // (volume.cap_open_ends; `surface` becomes the capped surface), takes the surface sizes from
-// volume.surface_metric, tetrahedralizes, and checks the boundary and validity; the report goes
-// to stage_json.  A surface the pre-flight check refuses throws SurfaceRejectedError.
-TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger);
+// volume.surface_metric, else from `computed_metric` (the metric stage's field, one value per
+// vertex of `surface`), else from the edge lengths, tetrahedralizes, and checks the boundary and
+// validity; the report goes to stage_json.  A surface the pre-flight check refuses throws
+// SurfaceRejectedError.
+TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger,
+                         const VertexSolution* computed_metric = nullptr);
 // The metric stage, as the runner and the `metric` subcommand both run it: the geometric metric
 // of a compact copy of `surface` (the .sol's vertex i is that copy's vertex i, so it is returned
 // with the field), with metric.size_file intersected; sizes, anisotropy and times go to stage_json.
