@@ -17,6 +17,7 @@
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "anatomesh/mesh_io/surface_io.h"
 #include "anatomesh/mesh_io/volume_io.h"
+#include "anatomesh/metric/metric_operations.h"
 #include "anatomesh/phantoms/phantoms.h"
 #include "anatomesh/pipeline/report.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
@@ -327,20 +328,8 @@ std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, con
   return names;
 }
 
-// The largest eigenvalue of a symmetric 3x3 matrix (Smith's trigonometric formula).
-double largest_eigenvalue(const SymmetricMatrix3& m) {
-  const double off = m.xy * m.xy + m.xz * m.xz + m.yz * m.yz;
-  const double trace = (m.xx + m.yy + m.zz) / 3.0;
-  if (off <= 0.0) return std::max({m.xx, m.yy, m.zz});
-  const double a = m.xx - trace, b = m.yy - trace, c = m.zz - trace;
-  const double p = std::sqrt((a * a + b * b + c * c + 2.0 * off) / 6.0);
-  const SymmetricMatrix3 shifted{a / p, m.xy / p, m.xz / p, b / p, m.yz / p, c / p};
-  const double half_determinant = std::clamp(shifted.determinant() / 2.0, -1.0, 1.0);
-  return trace + 2.0 * p * std::cos(std::acos(half_determinant) / 3.0);
-}
-
 // Sizes at the vertex slots of `surface`: its first `metric_vertex_count` vertices from the
-// .sol (a scalar size, or the smallest size 1/sqrt(lambda_max) of a tensor), the others (cap
+// .sol (a scalar size, or the smallest size of a tensor), the others (cap
 // points) from their edge lengths.
 std::vector<double> sizes_from_metric(const VertexSolution& solution, const std::string& source, const SurfaceMesh& surface,
                                       std::size_t metric_vertex_count) {
@@ -352,7 +341,7 @@ std::vector<double> sizes_from_metric(const VertexSolution& solution, const std:
   for (std::size_t v = 0; v < metric_vertex_count; ++v) {
     const double size = solution.kind == VertexSolution::Kind::kScalar
                             ? solution.scalars[v]
-                            : 1.0 / std::sqrt(largest_eigenvalue(solution.tensors[v]));
+                            : size_range(solution.tensors[v])[0];
     if (!(std::isfinite(size) && size > 0.0)) {
       throw Error(source + ": the size at vertex " + std::to_string(v + 1) + " is not a positive length");
     }

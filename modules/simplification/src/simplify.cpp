@@ -102,6 +102,10 @@ class Simplifier {
   bool check_shapes(const std::vector<Candidate>& changed, double old_min_quality);
   bool normal_cone_holds(VertexId v, const Vector3& unit_normal) const;
   bool check_surface_envelope(const std::vector<Candidate>& changed);
+  // The first triangle within ε of p among `changed` (the one at index `own` first), then
+  // `neighbours`; kNone when there is none. Needs prepared_changed_ for `changed`.
+  std::uint32_t covering_triangle(const Vector3& p, std::size_t own, const std::vector<Candidate>& changed,
+                                  const std::vector<std::uint32_t>& neighbours);
   bool check_input_envelope(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
                             const std::vector<std::uint32_t>& neighbours);
   // `excluded` are the triangles the change replaces (they are tested in their new form).
@@ -411,6 +415,29 @@ bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed) {
   return true;
 }
 
+std::uint32_t Simplifier::covering_triangle(const Vector3& p, std::size_t own, const std::vector<Candidate>& changed,
+                                            const std::vector<std::uint32_t>& neighbours) {
+  // Where the changed triangle that replaces the sample's triangle exists, it is tried first:
+  // first fit, not best fit, is enough for the bound, and most samples stay where they were.
+  if (own < changed.size() && prepared_changed_[own].within(p, epsilon_squared_)) return changed[own].triangle;
+  for (std::size_t i = 0; i < changed.size(); ++i) {
+    if (i != own && prepared_changed_[i].within(p, epsilon_squared_)) return changed[i].triangle;
+  }
+  // The unchanged neighbours only when no changed triangle is within ε: a sample stays attached
+  // to the piece of surface that replaced its triangle whenever it can. They are prepared the
+  // first time a sample of this check needs them.
+  if (prepared_neighbours_.empty()) {
+    for (std::uint32_t u : neighbours) {
+      const auto v = mesh_.triangle(TriangleId(u));
+      prepared_neighbours_.emplace_back(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
+    }
+  }
+  for (std::size_t i = 0; i < neighbours.size(); ++i) {
+    if (prepared_neighbours_[i].within(p, epsilon_squared_)) return neighbours[i];
+  }
+  return kNone;
+}
+
 bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
                                       const std::vector<std::uint32_t>& neighbours) {
   pending_samples_.clear();
@@ -423,65 +450,18 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
   // The head of each list first: it is the sample that refused the last attempt here, if any.
   for (std::uint32_t t : old_triangles) {
     const std::uint32_t head = triangle_first_sample_[t];
-    if (head == kNone) continue;
-    bool covered = false;
-    for (const PreparedTriangle& k : prepared_changed_) {
-      if (k.within(sample_position_[head], epsilon_squared_)) {
-        covered = true;
-        break;
-      }
-    }
-    if (!covered) {
-      for (std::uint32_t u : neighbours) {
-        const auto v = mesh_.triangle(TriangleId(u));
-        if (squared_distance_to_triangle(sample_position_[head], mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
-                                         mesh_.position(VertexId(v[2]))) <= epsilon_squared_) {
-          covered = true;
-          break;
-        }
-      }
-    }
-    if (!covered) {
+    if (head != kNone && covering_triangle(sample_position_[head], changed.size(), changed, neighbours) == kNone) {
       refuse(SimplifyRefusal::kInputEnvelope);
       return false;
     }
   }
   for (std::uint32_t t : old_triangles) {
-    // Where the changed triangle that replaces t exists, it is tried first: first fit, not
-    // best fit, is enough for the bound, and most samples stay where they were.
     std::size_t own = changed.size();
     for (std::size_t i = 0; i < changed.size(); ++i) {
       if (changed[i].triangle == t) own = i;
     }
     for (std::uint32_t s = triangle_first_sample_[t], previous = kNone; s != kNone; previous = s, s = sample_next_[s]) {
-      const Vector3& p = sample_position_[s];
-      std::uint32_t target = kNone;
-      if (own < changed.size() && prepared_changed_[own].within(p, epsilon_squared_)) {
-        target = changed[own].triangle;
-      } else {
-        for (std::size_t i = 0; i < changed.size(); ++i) {
-          if (i != own && prepared_changed_[i].within(p, epsilon_squared_)) {
-            target = changed[i].triangle;
-            break;
-          }
-        }
-      }
-      // The unchanged neighbours only when no changed triangle is within ε: a sample stays
-      // attached to the piece of surface that replaced its triangle whenever it can.
-      if (target == kNone && !neighbours.empty()) {
-        if (prepared_neighbours_.empty()) {
-          for (std::uint32_t u : neighbours) {
-            const auto v = mesh_.triangle(TriangleId(u));
-            prepared_neighbours_.emplace_back(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
-          }
-        }
-        for (std::size_t i = 0; i < neighbours.size(); ++i) {
-          if (prepared_neighbours_[i].within(p, epsilon_squared_)) {
-            target = neighbours[i];
-            break;
-          }
-        }
-      }
+      const std::uint32_t target = covering_triangle(sample_position_[s], own, changed, neighbours);
       if (target == kNone) {
         // Most attempts are refused here, by a few samples far from the new triangles, and the
         // same region is tried again after each nearby change: the refusing sample moves to the

@@ -239,28 +239,23 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
     laplacian_step(rings, motion, options.weighting, options.lambda, current, scratch);
     laplacian_step(rings, motion, options.weighting, options.mu, scratch, current);
   }
-  double displacement_sum = 0.0;
   for (std::uint32_t v = 0; v < current.size(); ++v) {
-    if (!mesh.is_vertex_alive(VertexId(v))) continue;
-    const double moved = distance(current[v], original[v]);
-    report.max_displacement_mm = std::max(report.max_displacement_mm, moved);
-    displacement_sum += moved;
-    mesh.set_position(VertexId(v), current[v]);
+    if (mesh.is_vertex_alive(VertexId(v))) mesh.set_position(VertexId(v), current[v]);
   }
   if (options.prevent_self_intersections) {
     report.reverted_vertex_count = revert_crossings(mesh, rings, original, report.self_intersecting_pairs_after);
     if (report.reverted_vertex_count > 0) {
       logger.info("smooth: put " + std::to_string(report.reverted_vertex_count) +
                   " vertices back to their input positions where the smoothed surface crossed itself");
-      report.max_displacement_mm = 0.0;
-      displacement_sum = 0.0;
-      for (std::uint32_t v = 0; v < current.size(); ++v) {
-        if (!mesh.is_vertex_alive(VertexId(v))) continue;
-        const double moved = distance(mesh.position(VertexId(v)), original[v]);
-        report.max_displacement_mm = std::max(report.max_displacement_mm, moved);
-        displacement_sum += moved;
-      }
     }
+  }
+  // Displacements of the final positions, after any vertex went back.
+  double displacement_sum = 0.0;
+  for (std::uint32_t v = 0; v < current.size(); ++v) {
+    if (!mesh.is_vertex_alive(VertexId(v))) continue;
+    const double moved = distance(mesh.position(VertexId(v)), original[v]);
+    report.max_displacement_mm = std::max(report.max_displacement_mm, moved);
+    displacement_sum += moved;
   }
   if (mesh.vertex_count() > 0) report.mean_displacement_mm = displacement_sum / mesh.vertex_count();
   report.volume_after_mm3 = enclosed_volume(mesh);

@@ -54,15 +54,20 @@ constexpr std::size_t kOutputTailBytes = 4096;
 
 // ----- boundary conversions: the only place that knows tetgenio's layout -----------------
 
-void to_tetgenio(const TetGenInput& input, tetgenio& io) {
+// Points, numbered from 0, into an empty tetgenio (which frees them).
+void points_to_tetgenio(const std::vector<Vector3>& points, tetgenio& io) {
   io.firstnumber = 0;
-  io.numberofpoints = static_cast<int>(input.points.size());
-  io.pointlist = new REAL[3 * input.points.size()];
-  for (std::size_t i = 0; i < input.points.size(); ++i) {
-    io.pointlist[3 * i] = input.points[i].x;
-    io.pointlist[3 * i + 1] = input.points[i].y;
-    io.pointlist[3 * i + 2] = input.points[i].z;
+  io.numberofpoints = static_cast<int>(points.size());
+  io.pointlist = new REAL[3 * points.size()];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    io.pointlist[3 * i] = points[i].x;
+    io.pointlist[3 * i + 1] = points[i].y;
+    io.pointlist[3 * i + 2] = points[i].z;
   }
+}
+
+void to_tetgenio(const TetGenInput& input, tetgenio& io) {
+  points_to_tetgenio(input.points, io);
   // One facet of one triangular polygon per triangle; the marker carries the label to
   // TetGen's output faces.
   io.numberoffacets = static_cast<int>(input.triangles.size());
@@ -93,14 +98,7 @@ void to_tetgenio(const TetGenInput& input, tetgenio& io) {
 // The background mesh of -m: points, tetrahedra and one size per point.
 void background_to_tetgenio(const TetGenBackground& background, tetgenio& io) {
   const TetMesh& mesh = *background.mesh;
-  io.firstnumber = 0;
-  io.numberofpoints = static_cast<int>(mesh.points.size());
-  io.pointlist = new REAL[3 * mesh.points.size()];
-  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
-    io.pointlist[3 * i] = mesh.points[i].x;
-    io.pointlist[3 * i + 1] = mesh.points[i].y;
-    io.pointlist[3 * i + 2] = mesh.points[i].z;
-  }
+  points_to_tetgenio(mesh.points, io);
   io.numberofcorners = 4;
   io.numberoftetrahedra = static_cast<int>(mesh.tetrahedra.size());
   io.tetrahedronlist = new int[4 * mesh.tetrahedra.size()];
