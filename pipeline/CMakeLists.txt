@@ -9,7 +9,7 @@ add_library(anatomesh_pipeline
   src/slice_input.cpp)
 target_include_directories(anatomesh_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(anatomesh_pipeline
-  PUBLIC anatomesh_core anatomesh_extraction anatomesh_contours anatomesh_reconstruction anatomesh_features anatomesh_smoothing anatomesh_simplification anatomesh_metric anatomesh_verification anatomesh_volume
+  PUBLIC anatomesh_core anatomesh_extraction anatomesh_contours anatomesh_reconstruction anatomesh_features anatomesh_smoothing anatomesh_simplification anatomesh_metric anatomesh_remeshing anatomesh_verification anatomesh_volume
          anatomesh_phantoms anatomesh_mesh_io nlohmann_json::nlohmann_json  # runner.h names VolumeWriteOptions
   PRIVATE anatomesh_image_io yaml-cpp anatomesh_warnings)
 

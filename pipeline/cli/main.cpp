@@ -283,6 +283,20 @@ int main(int argc, char** argv) {
   metric_command->add_option("--report", metric_report, "Also write the stage report as JSON");
   SectionFlags metric_flags(*metric_command, "metric");
 
+  // remesh
+  auto* remesh_command = app.add_subcommand(
+      "remesh", "Computational mesh: a unit mesh for the geometric metric (and a given one), written as OUT.mesh + OUT.sol");
+  std::string remesh_input;
+  std::string remesh_output;
+  std::optional<std::string> remesh_metric;
+  std::optional<std::string> remesh_report;
+  remesh_command->add_option("IN", remesh_input, "Input surface (best: the geometric mesh of `anatomesh simplify`)")->required();
+  remesh_command->add_option("-o,--output", remesh_output, "Output Medit .mesh; its metric goes to the .sol of the same name")->required();
+  remesh_command->add_option("--metric", remesh_metric,
+                             "Medit .sol of sizes or tensors, one per vertex of IN, intersected with the geometric metric");
+  remesh_command->add_option("--report", remesh_report, "Also write the stage report as JSON");
+  SectionFlags remesh_flags(*remesh_command, "remesh", {"metric_file"});
+
   // volume
   auto* volume = app.add_subcommand("volume", "Fill a closed surface with tetrahedra (TetGen, surface kept)");
   std::string volume_input;
@@ -451,6 +465,44 @@ int main(int argc, char** argv) {
                 << ", epsilon " << figures["hausdorff_mm"] << " mm, sizes " << figures["size_min_mm"] << "-" << figures["size_max_mm"]
                 << " mm (mean " << figures["size_mean_mm"] << "), anisotropy up to " << figures["anisotropy_max"] << ", "
                 << figures["seconds"] << " s\n";
+      return 0;
+    }
+    if (*remesh_command) {
+      config.set(*find_key("", "input"), remesh_input, true);
+      remesh_flags.apply(config);
+      if (remesh_metric) config.set(*find_key("remesh", "metric_file"), std::filesystem::absolute(*remesh_metric).string(), true);
+      finalize_case(config, "command line");
+      if (!remesh_output.ends_with(".mesh")) throw Error("remesh: the output must be a Medit .mesh (its metric goes beside it as .sol), got " + remesh_output);
+      SurfaceMesh mesh = read_surface(remesh_input);
+      nlohmann::json report;
+      MetricField field;
+      try {
+        field = run_remesh_stage(mesh, config, report, logger);
+      } catch (const StageFailure& failure) {
+        write_report_file(remesh_report, failure.report);
+        throw;
+      }
+      const std::string solution_output = remesh_output.substr(0, remesh_output.size() - 5) + ".sol";
+      write_surface(mesh, remesh_output);
+      write_medit_solution(to_solution(field), solution_output);
+      write_report_file(remesh_report, report);
+      const auto& r = report["remeshing"];
+      const auto& out = r["output_in_metric"];
+      std::cout << "| np | ne | np out | ne out | Q mean | Q min | l_M mean | edges in [1/sqrt2, sqrt2] | gradation | measured Hausdorff (mm) | "
+                   "epsilon (mm) | time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n| "
+                << r["input_vertices"] << " | " << r["input_triangles"] << " | " << r["output_vertices"] << " | " << r["output_triangles"]
+                << " | " << out["mean_quality"] << " | " << out["min_quality"] << " | " << out["mean_edge_length"] << " | "
+                << 100.0 * out["fraction_unit_edges"].get<double>() << "% | " << r["gradation"] << " | " << report["hausdorff"]["max_mm"]
+                << " | " << r["hausdorff_mm"] << " | " << r["seconds"] << " |\n";
+      std::cout << "edge lengths in the metric:";
+      for (const auto& bin : out["edge_length_histogram"]) {
+        std::cout << " [" << bin["from"] << ", " << bin["to"] << "): " << bin["edges"] << ";";
+      }
+      std::cout << "\nqualities in the metric (tenths):";
+      for (const auto& count : out["quality_histogram"]) std::cout << " " << count;
+      std::cout << "\n";
+      print_surface_summary(remesh_output, report["checks"]);
+      std::cout << "metric: " << solution_output << "\n";
       return 0;
     }
     if (*volume) {

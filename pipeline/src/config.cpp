@@ -212,12 +212,21 @@ void finalize_case(CaseConfig& config, const std::string& where) {
     throw Error(where + ": metric.h_min (" + format_value(config.value("metric.h_min")) + " mm) exceeds metric.h_max (" +
                 format_value(config.value("metric.h_max")) + " mm)");
   }
-  const std::vector<std::string> order{"surface", "smooth", "simplify", "metric", "volume"};
+  if (config.is_set("remesh.hausdorff") && config.is_set("remesh.hausdorff_relative")) {
+    throw Error(where + ": give either remesh.hausdorff (mm) or remesh.hausdorff_relative (fraction of the "
+                "bounding-box diagonal), not both");
+  }
+  if (config.has_value("remesh.h_min") && config.has_value("remesh.h_max") &&
+      config.get_real("remesh.h_min") > config.get_real("remesh.h_max")) {
+    throw Error(where + ": remesh.h_min (" + format_value(config.value("remesh.h_min")) + " mm) exceeds remesh.h_max (" +
+                format_value(config.value("remesh.h_max")) + " mm)");
+  }
+  const std::vector<std::string> order{"surface", "smooth", "simplify", "metric", "remesh", "volume"};
   std::size_t last = 0;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const std::size_t position = static_cast<std::size_t>(std::find(order.begin(), order.end(), stages[i]) - order.begin());
     if (i > 0 && position <= last) {
-      throw Error(where + ": stages must be in the order surface, smooth, simplify, metric, volume, each at most once; got " +
+      throw Error(where + ": stages must be in the order surface, smooth, simplify, metric, remesh, volume, each at most once; got " +
                   format_value(config.value("stages")));
     }
     last = position;

@@ -38,11 +38,13 @@ const std::vector<KeyDescriptor>& table() {
       {"", "output_directory", ValueType::kPath, "", std::string("anatomesh_output"), 0, 0, {},
        "Folder for every case's outputs and report.json. Relative to the config file.", ""},
       {"", "stages", ValueType::kStringList, "", Strings{"surface", "smooth", "volume"}, 0, 0,
-       {"surface", "smooth", "simplify", "metric", "volume"},
+       {"surface", "smooth", "simplify", "metric", "remesh", "volume"},
        "Stages to run, in this order. 'surface' extracts a surface from an image; for a surface-mesh input "
        "it is skipped when stages is not given. 'simplify' (the geometric mesh) is not in the default "
        "chain: its coarse, curvature-sized triangles are not yet a computational mesh for TetGen. 'metric' "
-       "computes the geometric metric of the current surface and writes metric.sol with metric.mesh.", ""},
+       "computes the geometric metric of the current surface and writes metric.sol with metric.mesh. 'remesh' "
+       "turns the current surface (best: the geometric mesh) into a unit mesh for its metric, the computational "
+       "mesh, written as computational.mesh + computational.sol; a volume stage after it takes its sizes from that metric.", ""},
       // ----- phantom --------------------------------------------------------------------
       {"phantom", "shape", ValueType::kEnum, "", {}, 0, 0, {"sphere", "torus", "bifurcation_aneurysm", "nested_spheres"},
        "Generate a synthetic label map of this analytic shape instead of reading input.", ""},
@@ -155,6 +157,35 @@ const std::vector<KeyDescriptor>& table() {
        "Edges whose triangles' normals differ by more than this are ridges; curvature is estimated on each side.", ""},
       {"metric", "rings", ValueType::kInteger, "", std::int64_t{2}, 1, 4, {},
        "Rings of neighbours in each vertex's curvature fit; 3 averages more noise away on rough scans.", ""},
+      // ----- remesh ---------------------------------------------------------------------------
+      {"remesh", "hausdorff", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Tolerance epsilon (MMG's hausd): the computational mesh stays within this distance of its input and back "
+       "(two-sided Hausdorff); the geometric metric is sized for epsilon/2, so that edges up to sqrt(2) in the "
+       "metric keep within epsilon. Give this or hausdorff_relative.", ""},
+      {"remesh", "hausdorff_relative", ValueType::kReal, "", 0.001, 1e-7, 0.5, {},
+       "Tolerance as a fraction of the input's bounding-box diagonal (0.001 = 0.1%); used when hausdorff is not given.", ""},
+      {"remesh", "h_min", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Smallest size (MMG's hmin). Not given: 0.001 of the bounding-box diagonal (at most h_max).", ""},
+      {"remesh", "h_max", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Largest size (MMG's hmax). Not given: 0.1 of the bounding-box diagonal (at least h_min).", ""},
+      {"remesh", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
+       "Constant user size (MMG's hsiz), intersected with the geometric metric. Not given: none.", ""},
+      {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
+       "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input, intersected "
+       "with the geometric metric (MMG's -sol). Relative to the config file.", ""},
+      {"remesh", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
+       "Gradation beta (MMG's hgrad): sizes grow by at most a factor beta per unit length in the metric.", ""},
+      {"remesh", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
+       "Remesh in the anisotropic metric (sizes along both principal directions) instead of the isotropic one.", ""},
+      {"remesh", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
+       "Edges whose triangles' normals differ by more than this are ridges (MMG's ar): remeshed along their curves, "
+       "with their corners kept.", ""},
+      {"remesh", "normal_angle_deg", ValueType::kReal, "deg", 30.0, 1.0, 90.0, {},
+       "Normal cone theta: every new triangle within this angle of the support's normal at its centre and its smooth vertices.", ""},
+      {"remesh", "min_quality", ValueType::kReal, "", 0.3, 0.01, 0.99, {},
+       "Quality floor in the metric for collapses, flips and moves, unless the triangles replaced were worse.", ""},
+      {"remesh", "iterations", ValueType::kInteger, "", std::int64_t{10}, 1, 100, {},
+       "Rounds of split, collapse, flip and relocation (fewer when a round changes nothing).", ""},
       // ----- volume ---------------------------------------------------------------------------
       {"volume", "quality", ValueType::kReal, "", 1.5, 1.0, 100.0, {},
        "Bound on the radius-edge ratio of every tetrahedron (TetGen -q).", ""},
@@ -247,6 +278,7 @@ const std::vector<SectionDescriptor>& sections() {
       {"smooth", "Taubin lambda|mu smoothing, which removes voxel staircases without shrinking."},
       {"simplify", "The geometric mesh: the fewest triangles within a two-sided Hausdorff distance of the input."},
       {"metric", "The geometric metric: sizes from curvature within the Hausdorff tolerance, clamped, graded (METHOD.md §3)."},
+      {"remesh", "The computational mesh: a unit mesh for the geometric (or given) metric over the G1 support (METHOD.md §5)."},
       {"volume", "Tetrahedra by TetGen, the surface kept exactly, one region per label."},
       {"reconstruct", "Surface of a point-cloud input (CGAL): outliers, grid simplification, normals, reconstruction, repair, holes."},
       {"output", "Files written for each case, besides report.json."},

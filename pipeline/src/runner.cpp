@@ -295,6 +295,134 @@ MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig&
   return result;
 }
 
+namespace {
+
+nlohmann::json to_json(const UnitMeshReport& r) {
+  nlohmann::json lengths = nlohmann::json::array();
+  for (std::size_t b = 0; b < r.length_histogram.size(); ++b) {
+    const double lower = b == 0 ? 0.0 : UnitMeshReport::kLengthBinEdges[b - 1];
+    const double upper = b < UnitMeshReport::kLengthBinEdges.size() ? UnitMeshReport::kLengthBinEdges[b] : -1.0;
+    lengths.push_back({{"from", lower}, {"to", upper < 0.0 ? nlohmann::json("inf") : nlohmann::json(upper)}, {"edges", r.length_histogram[b]}});
+  }
+  return {{"edges", r.edge_count},
+          {"triangles", r.triangle_count},
+          {"mean_edge_length", r.mean_edge_length},
+          {"min_edge_length", r.min_edge_length},
+          {"max_edge_length", r.max_edge_length},
+          {"fraction_unit_edges", r.fraction_unit_edges},
+          {"mean_quality", r.mean_quality},
+          {"min_quality", r.min_quality},
+          {"edge_length_histogram", lengths},
+          {"quality_histogram", r.quality_histogram}};
+}
+
+std::map<std::int32_t, double> area_per_label(const SurfaceMesh& mesh) {
+  std::map<std::int32_t, double> areas;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (mesh.is_triangle_alive(TriangleId(t))) areas[mesh.label(TriangleId(t))] += mesh.triangle_area(TriangleId(t));
+  }
+  return areas;
+}
+
+}  // namespace
+
+MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
+  surface.compact();
+  const SurfaceMesh input = surface;
+  const SurfaceCheckReport input_checks = check_surface(input);
+  RemeshOptions options;
+  if (config.has_value("remesh.hausdorff")) {
+    options.hausdorff = config.get_real("remesh.hausdorff");
+  } else {
+    options.hausdorff_relative = config.get_real("remesh.hausdorff_relative");
+  }
+  options.ridge_angle_deg = config.get_real("remesh.ridge_angle_deg");
+  options.normal_angle_deg = config.get_real("remesh.normal_angle_deg");
+  options.min_quality = config.get_real("remesh.min_quality");
+  options.iterations = static_cast<int>(config.get_integer("remesh.iterations"));
+  const double epsilon = resolve_remesh_hausdorff(surface, options);
+  // The metric for ε/2: a chord of length √2 (the longest a unit mesh keeps) then deviates by ε.
+  MetricOptions metric;
+  metric.hausdorff = 0.5 * epsilon;
+  if (config.has_value("remesh.h_min")) metric.h_min = config.get_real("remesh.h_min");
+  if (config.has_value("remesh.h_max")) metric.h_max = config.get_real("remesh.h_max");
+  if (config.has_value("remesh.h_size")) metric.h_size = config.get_real("remesh.h_size");
+  metric.gradation = config.get_real("remesh.gradation");
+  metric.anisotropic = config.get_bool("remesh.anisotropic");
+  metric.ridge_angle_deg = options.ridge_angle_deg;
+  if (config.has_value("remesh.metric_file")) {
+    const std::filesystem::path file = resolve_path(config, config.get_string("remesh.metric_file"));
+    metric.user_metric = user_metric_from_solution(read_medit_solution(file), surface.vertex_slot_count(),
+                                                   file.string() + " (remesh.metric_file)");
+  }
+  MetricReport metric_report;
+  const MetricField field = compute_metric(surface, metric, &metric_report, logger);
+  RemeshReport report;
+  MetricField result = remesh(surface, field, options, &report, logger);
+
+  nlohmann::json refusals;
+  for (std::size_t r = 0; r < report.refusal_counts.size(); ++r) {
+    refusals[std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r)))] = report.refusal_counts[r];
+  }
+  stage_json["remeshing"] = {{"input_vertices", report.input_vertex_count},
+                             {"input_triangles", report.input_triangle_count},
+                             {"output_vertices", report.output_vertex_count},
+                             {"output_triangles", report.output_triangle_count},
+                             {"hausdorff_mm", report.hausdorff_mm},
+                             {"metric_hausdorff_mm", metric_report.hausdorff_mm},
+                             {"h_min_mm", metric_report.h_min_mm},
+                             {"h_max_mm", metric_report.h_max_mm},
+                             {"gradation", metric_report.gradation},
+                             {"anisotropic", report.anisotropic},
+                             {"iterations", report.iterations_run},
+                             {"splits", report.split_count},
+                             {"collapses", report.collapse_count},
+                             {"flips", report.flip_count},
+                             {"relocations", report.relocation_count},
+                             {"refusals", refusals},
+                             {"features", to_json(report.features)},
+                             {"input_in_metric", to_json(report.input_unit_mesh)},
+                             {"output_in_metric", to_json(report.output_unit_mesh)},
+                             {"metric_seconds", metric_report.seconds},
+                             {"support_seconds", report.support_seconds},
+                             {"seconds", report.seconds}};
+  stage_json["checks"] = surface_checks_json(surface);
+  stage_json["quality"] = to_json(measure_triangle_quality(surface));
+  // The promises, measured apart from the remesher.
+  const HausdorffReport distance = measure_hausdorff(surface, input, {.tolerance_mm = epsilon});
+  stage_json["hausdorff"] = to_json(distance);
+  stage_json["hausdorff"]["bound_mm"] = epsilon;
+  std::string broken;
+  if (distance.max_mm > 1.02 * epsilon) {
+    broken += " measured Hausdorff distance " + std::to_string(distance.max_mm) + " mm exceeds the bound " + std::to_string(epsilon) + " mm;";
+  }
+  const auto& checks = stage_json["checks"];
+  if (checks["euler_characteristic"].get<long>() != input_checks.euler_characteristic ||
+      checks["components"].get<std::size_t>() != input_checks.component_count) {
+    broken += " topology changed (Euler " + std::to_string(input_checks.euler_characteristic) + " -> " +
+              std::to_string(checks["euler_characteristic"].get<long>()) + ", components " +
+              std::to_string(input_checks.component_count) + " -> " + std::to_string(checks["components"].get<std::size_t>()) + ");";
+  }
+  if (input_checks.manifold && !checks["manifold"].get<bool>()) broken += " the result is not manifold;";
+  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
+    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
+  }
+  const auto areas_before = area_per_label(input), areas_after = area_per_label(surface);
+  nlohmann::json label_areas = nlohmann::json::array();
+  for (const auto& [label, area] : areas_before) {
+    const double after = areas_after.count(label) ? areas_after.at(label) : 0.0;
+    const double change = area > 0.0 ? after / area - 1.0 : 0.0;
+    label_areas.push_back({{"label", label}, {"input_mm2", area}, {"output_mm2", after}, {"change", change}});
+    if (std::abs(change) > 0.01) {
+      broken += " label " + std::to_string(label) + " area changed by " + std::to_string(100.0 * change) + "%;";
+    }
+  }
+  stage_json["label_areas"] = label_areas;
+  stage_json["promises_kept"] = broken.empty();
+  if (!broken.empty()) throw StageFailure("remesh: the computational mesh breaks its promises:" + broken, stage_json);
+  return result;
+}
+
 VolumeOptions volume_options(const CaseConfig& config) {
   VolumeOptions options;
   options.quality = config.get_real("volume.quality");
@@ -531,6 +659,9 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     bool have_volume = false;
     std::optional<VertexSolution> metric_solution;  // the same field as a .sol, for the volume stage
     std::optional<MetricStageResult> metric;  // the metric stage's field and the surface it belongs to
+    std::optional<MetricField> computational;  // the remesh stage's metric at the computational mesh's vertices
+    std::optional<SurfaceMesh> computational_surface;  // and that mesh (the volume stage may cap it)
+    std::string metric_sizes_from = "metric stage";
     // What counts as inside, decided once: without labels or threshold it scans every voxel.
     const ExtractionOptions inside =
         slice_inside ? *slice_inside : (have_image ? extraction_options(config, image) : ExtractionOptions{});
@@ -583,10 +714,24 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         // sizes vertex by vertex, so it meshes that copy.
         surface = metric->surface;
         metric_solution = to_solution(metric->field);
+      } else if (stage == "remesh") {
+        if (!have_surface) throw Error("stage 'remesh' needs a surface");
+        try {
+          computational = run_remesh_stage(surface, config, stage_json, logger);
+          computational_surface = surface;
+        } catch (const StageFailure& failure) {
+          stage_json.update(failure.report);
+          report["stages"].push_back(stage_json);
+          throw;
+        }
+        // The volume stage takes its sizes from the computational mesh's metric.
+        metric_solution = to_solution(*computational);
+        metric_sizes_from = "remesh stage";
       } else if (stage == "volume") {
         if (!have_surface) throw Error("stage 'volume' needs a surface");
         try {
-          volume = run_volume_stage(surface, config, stage_json, logger, metric ? &*metric_solution : nullptr);
+          volume = run_volume_stage(surface, config, stage_json, logger, metric_solution ? &*metric_solution : nullptr);
+          if (metric_solution && stage_json.value("size_source", "") == "metric stage") stage_json["size_source"] = metric_sizes_from;
         } catch (const SurfaceRejectedError& rejected) {
           // The one file a failed case leaves besides report.json: what the user must repair.
           const std::filesystem::path findings = result.output_directory / "volume.preflight.vtp";
@@ -615,6 +760,12 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       result.outputs.push_back(result.output_directory / "metric.mesh");
       write_medit_solution(to_solution(metric->field), result.output_directory / "metric.sol");
       result.outputs.push_back(result.output_directory / "metric.sol");
+    }
+    if (computational) {
+      write_surface(*computational_surface, result.output_directory / "computational.mesh");
+      result.outputs.push_back(result.output_directory / "computational.mesh");
+      write_medit_solution(to_solution(*computational), result.output_directory / "computational.sol");
+      result.outputs.push_back(result.output_directory / "computational.sol");
     }
     if (have_volume) {
       const VolumeWriteOptions names = volume_write_options(config);

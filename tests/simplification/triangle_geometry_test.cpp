@@ -1,12 +1,12 @@
-// The simplifier's private geometric kernels, tested on the degenerate configurations of voxel
+// The geometric kernels the simplifier and the remesher share, tested on the degenerate configurations of voxel
 // surfaces that a floating-point guard gets wrong: contact along a line, touching, coplanarity.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "triangle_geometry.h"
+#include "anatomesh/core/triangle_geometry.h"
 
-namespace anatomesh::simplification {
+namespace anatomesh {
 namespace {
 
 // Two fans of a non-manifold vertex of the frog's marching-cubes surface after simplification
@@ -49,10 +49,12 @@ TEST(TriangleGeometry, PreparedDistanceMatchesTheGeneralRoutine) {
       const double expected = squared_distance_to_triangle(p, a, b, c);
       EXPECT_NEAR(prepared.squared_distance(p), expected, 1e-9 * (1.0 + expected));
       EXPECT_EQ(prepared.within(p, expected * 1.000001 + 1e-12), true);
-      if (expected > 1e-6) EXPECT_EQ(prepared.within(p, expected * 0.999), false);
+      if (expected > 1e-6) {
+        EXPECT_EQ(prepared.within(p, expected * 0.999), false);
+      }
     }
   }
 }
 
 }  // namespace
-}  // namespace anatomesh::simplification
+}  // namespace anatomesh

@@ -22,17 +22,13 @@
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/core/topology.h"
-#include "triangle_geometry.h"
-#include "triangle_grid.h"
+#include "anatomesh/core/triangle_geometry.h"
+#include "anatomesh/core/triangle_grid.h"
 
 namespace anatomesh {
 namespace {
 
 using M = SurfaceMesh;
-using simplification::squared_distance_to_triangle;
-using simplification::PreparedTriangle;
-using simplification::triangle_quality;
-using simplification::triangles_overlap;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 // Both envelope checks are exact only at their samples; between samples the distance can rise a
@@ -140,7 +136,7 @@ class Simplifier {
     bool operator<(const QueueEntry& other) const { return squared_length > other.squared_length; }
   };
   std::priority_queue<QueueEntry> queue_;
-  std::optional<simplification::TriangleGrid> grid_;
+  std::optional<TriangleGrid> grid_;
   std::size_t grid_triangle_count_ = 0;  // alive triangles when the grid was built
 };
 
@@ -495,46 +491,6 @@ void Simplifier::commit_samples() {
     sample_next_[s] = triangle_first_sample_[t];
     triangle_first_sample_[t] = s;
   }
-}
-
-// Triangles that share vertices touch there; shrinking both a little toward their centroids
-// separates a mere contact from a real overlap (a fan folding over itself, a fin folded back
-// over a shared edge), which the separating-axis test then sees. Shrinking also separates a
-// contact along a line that starts at a shared vertex (two fans of a non-manifold vertex of a
-// voxel surface, one lying on the other's plane), so triangles with one shared vertex are also
-// tested exactly: they meet beyond it exactly when the edge opposite it in one triangle meets
-// the other triangle (the intersection is convex and contains the shared vertex, so its far end
-// lies on an opposite edge).
-bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const std::array<std::uint32_t, 3>& first_vertices,
-                            const Vector3* second, const std::uint32_t* second_vertices) {
-  int shared_vertices = 0, first_shared = -1, second_shared = -1;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (first_vertices[i] == second_vertices[j]) {
-        ++shared_vertices;
-        first_shared = i;
-        second_shared = j;
-      }
-    }
-  }
-  if (shared_vertices == 0) return triangles_overlap(first.data(), second);
-  if (shared_vertices == 1) {
-    const Vector3 &p = first[(first_shared + 1) % 3], &q = first[(first_shared + 2) % 3];
-    const Vector3 &r = second[(second_shared + 1) % 3], &s = second[(second_shared + 2) % 3];
-    if (simplification::segment_meets_triangle(p, q, second[0], second[1], second[2]) ||
-        simplification::segment_meets_triangle(r, s, first[0], first[1], first[2])) {
-      return true;
-    }
-  }
-  constexpr double kShrink = 1e-4;
-  const Vector3 first_centre = (first[0] + first[1] + first[2]) / 3.0;
-  const Vector3 second_centre = (second[0] + second[1] + second[2]) / 3.0;
-  Vector3 a[3], b[3];
-  for (int i = 0; i < 3; ++i) {
-    a[i] = first[i] + kShrink * (first_centre - first[i]);
-    b[i] = second[i] + kShrink * (second_centre - second[i]);
-  }
-  return triangles_overlap(a, b);
 }
 
 bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded) {

@@ -19,6 +19,7 @@
 #include "anatomesh/phantoms/phantoms.h"
 #include "anatomesh/pipeline/config.h"
 #include "anatomesh/reconstruction/reconstruct.h"
+#include "anatomesh/remeshing/remesh.h"
 #include "anatomesh/simplification/simplify.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/volume/tetrahedralize.h"
@@ -93,6 +94,13 @@ struct MetricStageResult {
 };
 MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json,
                                    const Logger& logger);
+// The remesh stage, as the runner and the `remesh` subcommand both run it: the geometric metric of
+// the (compacted) surface for the remesh keys, sized for ε/2, intersected with remesh.metric_file
+// when given, then the unit-mesh remesher; `surface` becomes the computational mesh and the field
+// returned is its metric, vertex by vertex. Its promises are measured apart from the remesher (two-
+// sided Hausdorff, topology, self-intersections, per-label area within 1%), reported in stage_json,
+// and a broken one throws StageFailure.
+MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger);
 // The triangles `error` names, written to `path` (.vtp) for the user to inspect.
 void write_preflight_findings(const SurfaceMesh& surface, const SurfaceRejectedError& error, const std::filesystem::path& path);
 // The surface stage of a point-cloud input (the reconstruct section), as the runner and the

@@ -1,14 +1,37 @@
-// Small geometric kernels of the simplifier: closest point on a triangle, shape quality, and a
+// Small geometric kernels of the simplifier and the remesher: closest point on a triangle, shape quality, and a
 // floating-point triangle-triangle overlap test for the local self-intersection guard.
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
 #include "anatomesh/core/vector3.h"
 
-namespace anatomesh::simplification {
+namespace anatomesh {
+
+// The point of the closed triangle (a, b, c) nearest to p, by the same Voronoi regions.
+inline Vector3 closest_point_on_triangle(const Vector3& p, const Vector3& a, const Vector3& b, const Vector3& c) {
+  const Vector3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vector3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  const Vector3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denominator = 1.0 / (va + vb + vc);
+  return a + (vb * denominator) * ab + (vc * denominator) * ac;
+}
 
 // Squared distance from p to the closed triangle (a, b, c), by the Voronoi regions of the
 // triangle's vertices, edges and face (no square roots, no division unless needed).
@@ -218,4 +241,44 @@ inline bool triangles_overlap(const Vector3* t, const Vector3* u) {
   return true;
 }
 
-}  // namespace anatomesh::simplification
+// Triangles that share vertices touch there; shrinking both a little toward their centroids
+// separates a mere contact from a real overlap (a fan folding over itself, a fin folded back
+// over a shared edge), which the separating-axis test then sees. Shrinking also separates a
+// contact along a line that starts at a shared vertex (two fans of a non-manifold vertex of a
+// voxel surface, one lying on the other's plane), so triangles with one shared vertex are also
+// tested exactly: they meet beyond it exactly when the edge opposite it in one triangle meets
+// the other triangle (the intersection is convex and contains the shared vertex, so its far end
+// lies on an opposite edge).
+inline bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const std::array<std::uint32_t, 3>& first_vertices,
+                            const Vector3* second, const std::uint32_t* second_vertices) {
+  int shared_vertices = 0, first_shared = -1, second_shared = -1;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (first_vertices[i] == second_vertices[j]) {
+        ++shared_vertices;
+        first_shared = i;
+        second_shared = j;
+      }
+    }
+  }
+  if (shared_vertices == 0) return triangles_overlap(first.data(), second);
+  if (shared_vertices == 1) {
+    const Vector3 &p = first[(first_shared + 1) % 3], &q = first[(first_shared + 2) % 3];
+    const Vector3 &r = second[(second_shared + 1) % 3], &s = second[(second_shared + 2) % 3];
+    if (segment_meets_triangle(p, q, second[0], second[1], second[2]) ||
+        segment_meets_triangle(r, s, first[0], first[1], first[2])) {
+      return true;
+    }
+  }
+  constexpr double kShrink = 1e-4;
+  const Vector3 first_centre = (first[0] + first[1] + first[2]) / 3.0;
+  const Vector3 second_centre = (second[0] + second[1] + second[2]) / 3.0;
+  Vector3 a[3], b[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = first[i] + kShrink * (first_centre - first[i]);
+    b[i] = second[i] + kShrink * (second_centre - second[i]);
+  }
+  return triangles_overlap(a, b);
+}
+
+}  // namespace anatomesh

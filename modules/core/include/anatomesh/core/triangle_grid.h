@@ -1,5 +1,5 @@
 // A uniform spatial hash of the current triangles' bounding boxes, kept up to date as the
-// simplifier changes triangles, so that every changed triangle can be tested against every
+// simplifier and the remesher change triangles, so that every changed triangle can be tested against every
 // nearby triangle of the mesh — not only its rings — for self-intersection.
 #pragma once
 
@@ -11,12 +11,20 @@
 
 #include "anatomesh/core/vector3.h"
 
-namespace anatomesh::simplification {
+namespace anatomesh {
 
 class TriangleGrid {
  public:
   TriangleGrid(double cell_size, std::uint32_t triangle_slots)
       : inverse_cell_(1.0 / cell_size), ranges_(triangle_slots), boxes_(triangle_slots), stamp_(triangle_slots, 0) {}
+
+  // Makes room for triangle slots up to `triangle_slots` (a mesh that splits edges grows).
+  void grow(std::uint32_t triangle_slots) {
+    if (triangle_slots <= ranges_.size()) return;
+    ranges_.resize(triangle_slots);
+    boxes_.resize(triangle_slots);
+    stamp_.resize(triangle_slots, 0);
+  }
 
   void insert(std::uint32_t triangle, const Vector3& a, const Vector3& b, const Vector3& c) {
     Range& range = ranges_[triangle];
@@ -109,4 +117,4 @@ class TriangleGrid {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
 };
 
-}  // namespace anatomesh::simplification
+}  // namespace anatomesh

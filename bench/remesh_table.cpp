@@ -1,0 +1,148 @@
+// Prints the paper's Table II for given surfaces: the geometric mesh (simplified at ε) becomes a
+// computational mesh for its geometric metric at the same ε. np, ne in and out, mean quality in
+// the metric, mean edge length in the metric, share of unit edges, gradation, time, and the
+// checks measured apart from the remesher: two-sided Hausdorff to the geometric mesh, minimum
+// quality, self-intersections, per-label area change.
+// Usage: remesh_table RELATIVE_EPSILON FILE...   (images become surfaces as in simplify_table)
+// ANISOTROPIC=1 remeshes in the anisotropic metric; GEOMETRIC=0 remeshes the input as it is;
+// SAVE=DIR writes DIR/<argument index>.mesh and .sol.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "bench_input.h"
+#include "anatomesh/core/timer.h"
+#include "anatomesh/core/triangle_geometry.h"
+#include <cmath>
+#include "anatomesh/mesh_io/solution_io.h"
+#include "anatomesh/metric/geometric_metric.h"
+#include "anatomesh/remeshing/remesh.h"
+#include "anatomesh/simplification/simplify.h"
+#include "anatomesh/verification/hausdorff.h"
+#include "anatomesh/verification/quality.h"
+#include "anatomesh/verification/self_intersection.h"
+#include "anatomesh/verification/surface_check.h"
+
+namespace {
+
+class StderrLogger final : public anatomesh::Logger {
+ public:
+  void log(anatomesh::LogLevel, std::string_view message) const override {
+    if (std::getenv("VERBOSE")) std::fprintf(stderr, "%.*s\n", static_cast<int>(message.size()), message.data());
+  }
+};
+
+std::map<std::int32_t, double> label_areas(const anatomesh::SurfaceMesh& mesh) {
+  std::map<std::int32_t, double> areas;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (mesh.is_triangle_alive(anatomesh::TriangleId(t))) areas[mesh.label(anatomesh::TriangleId(t))] += mesh.triangle_area(anatomesh::TriangleId(t));
+  }
+  return areas;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace anatomesh;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: remesh_table RELATIVE_EPSILON FILE...\n");
+    return 2;
+  }
+  const double relative = std::atof(argv[1]);
+  const bool anisotropic = std::getenv("ANISOTROPIC") && std::string(std::getenv("ANISOTROPIC")) == "1";
+  const bool geometric = !(std::getenv("GEOMETRIC") && std::string(std::getenv("GEOMETRIC")) == "0");
+  std::printf("| surface | np | ne | epsilon (mm) | np out | ne out | Q mean | Q min | l_M mean | unit edges | gradation | metric+remesh (s) | "
+              "Hausdorff (mm) | crossings | label area change | refusals (top) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int i = 2; i < argc; ++i) {
+    try {
+      SurfaceMesh mesh = bench::read_bench_surface(argv[i]);
+      if (geometric) simplify(mesh, {.hausdorff_relative = relative});
+      mesh.compact();
+      const SurfaceMesh input = mesh;
+      const SurfaceCheckReport input_check = check_surface(input);
+      const auto np = mesh.vertex_count(), ne = mesh.triangle_count();
+      const Stopwatch watch;
+      MetricOptions metric_options;
+      const double metric_factor = std::getenv("METRIC_FACTOR") ? std::atof(std::getenv("METRIC_FACTOR")) : 1.0;
+      metric_options.hausdorff_relative = relative * metric_factor;
+      metric_options.anisotropic = anisotropic;
+      MetricReport metric_report;
+      const MetricField metric = compute_metric(mesh, metric_options, &metric_report);
+      RemeshReport report;
+      const MetricField result = remesh(mesh, metric, {.hausdorff_relative = relative}, &report, StderrLogger());
+      const double seconds = watch.seconds();
+      const HausdorffReport distance = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+      const SelfIntersectionReport crossings = find_self_intersections(mesh, 10);
+      const std::size_t input_crossings = find_self_intersections(input, 10).intersecting_pair_count;
+      const SurfaceCheckReport check = check_surface(mesh);
+      const auto before = label_areas(input), after = label_areas(mesh);
+      double worst_area_change = 0.0;
+      for (const auto& [label, area] : before) worst_area_change = std::max(worst_area_change, std::abs(after.count(label) ? after.at(label) / area - 1.0 : 1.0));
+      std::size_t top = 0;
+      for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
+        if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;
+      }
+      const UnitMeshReport& unit = report.output_unit_mesh;
+      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.3f | %.3f | %.3f | %.1f%% | %.2f | %.2f | %.4g (%.2f eps) | %zu (input %zu) | %.3f%% | %s %zu |%s\n", argv[i], np, ne,
+                  report.hausdorff_mm, report.output_vertex_count, report.output_triangle_count, unit.mean_quality, unit.min_quality,
+                  unit.mean_edge_length, 100.0 * unit.fraction_unit_edges, metric_options.gradation, seconds, distance.max_mm,
+                  distance.max_mm / report.hausdorff_mm, crossings.intersecting_pair_count, input_crossings, 100.0 * worst_area_change,
+                  std::string(remesh_refusal_name(static_cast<RemeshRefusal>(top))).c_str(), report.refusal_counts[top],
+                  (check.euler_characteristic != input_check.euler_characteristic || !check.manifold) ? " TOPOLOGY CHANGED" : "");
+      std::fprintf(stderr, "%s: Hausdorff result->input %.4g, input->result %.4g mm\n", argv[i], distance.from_first_max_mm, distance.from_second_max_mm);
+      std::fprintf(stderr, "%s: %d iterations, %zu splits %zu collapses %zu flips %zu relocations; input unit edges %.1f%%, support %.2f s, metric %.2f s\n",
+                   argv[i], report.iterations_run, report.split_count, report.collapse_count, report.flip_count, report.relocation_count,
+                   100.0 * report.input_unit_mesh.fraction_unit_edges, report.support_seconds, metric_report.seconds);
+      std::fprintf(stderr, "  lengths:");
+      for (std::size_t b = 0; b < unit.length_histogram.size(); ++b) std::fprintf(stderr, " %zu", unit.length_histogram[b]);
+      std::fprintf(stderr, "\n  qualities:");
+      for (std::size_t b = 0; b < unit.quality_histogram.size(); ++b) std::fprintf(stderr, " %zu", unit.quality_histogram[b]);
+      std::fprintf(stderr, "\n");
+      for (std::size_t r = 0; r < report.refusal_counts.size(); ++r)
+        std::fprintf(stderr, "  %s %zu", std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r))).c_str(), report.refusal_counts[r]);
+      std::fprintf(stderr, "\n");
+      if (std::getenv("DIAGNOSE")) {
+        // Brute force: the output points (vertices, centres, edge midpoints) farthest from the input.
+        const auto distance_to_input = [&](const Vector3& p) {
+          double best = 1e300;
+          for (std::uint32_t t = 0; t < input.triangle_slot_count(); ++t) {
+            const auto v = input.triangle(TriangleId(t));
+            best = std::min(best, squared_distance_to_triangle(p, input.position(VertexId(v[0])), input.position(VertexId(v[1])), input.position(VertexId(v[2]))));
+          }
+          return std::sqrt(best);
+        };
+        int shown = 0;
+        for (std::uint32_t t = 0; t < mesh.triangle_slot_count() && shown < 12; ++t) {
+          const auto v = mesh.triangle(TriangleId(t));
+          const Vector3 p[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
+          double worst = 0.0;
+          int wi = 0, wj = 0;
+          const int n = 8;
+          for (int a = 0; a <= n; ++a) {
+            for (int b = 0; a + b <= n; ++b) {
+              const Vector3 q = p[0] + (double(a) / n) * (p[1] - p[0]) + (double(b) / n) * (p[2] - p[0]);
+              const double d = distance_to_input(q);
+              if (d > worst) { worst = d; wi = a; wj = b; }
+            }
+          }
+          if (worst > 1.01 * report.hausdorff_mm) {
+            std::fprintf(stderr, "  triangle %u worst %.3f eps at (%d,%d)/8, vertex tags %d %d %d, longest edge %.3g mm, vertex distances %.2f %.2f %.2f eps\n", t, worst / report.hausdorff_mm, wi, wj,
+                         mesh.vertex_tags(VertexId(v[0])), mesh.vertex_tags(VertexId(v[1])), mesh.vertex_tags(VertexId(v[2])),
+                         std::max({anatomesh::distance(p[0], p[1]), anatomesh::distance(p[1], p[2]), anatomesh::distance(p[2], p[0])}),
+                         distance_to_input(p[0]) / report.hausdorff_mm, distance_to_input(p[1]) / report.hausdorff_mm, distance_to_input(p[2]) / report.hausdorff_mm);
+            ++shown;
+          }
+        }
+      }
+      if (const char* save = std::getenv("SAVE")) {
+        write_surface(mesh, std::string(save) + "/" + std::to_string(i) + ".mesh");
+      }
+    } catch (const std::exception& error) {
+      std::printf("| %s | failed: %s |\n", argv[i], error.what());
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,1006 @@
+// The remesher's driver and its four operations. Structure, as MMG's mmgs: a working mesh that
+// starts as a copy of the geometric mesh (the reference), the immutable G1 support over the
+// reference, and per working vertex its metric, the reference triangle it lies on (the start of
+// every closest-point query near it) and, on feature lines, its place on the line's curves.
+//
+// The checks, in the order they run (cheapest and most refusing first):
+//   shape     — no new triangle flat or below the quality floor in the metric;
+//   topology  — SurfaceMesh's link, valence and boundary rules;
+//   surface   — the centre of every new triangle and the midpoint of every new edge within ε of
+//               the support and of the flat reference, and the triangle's normal within θ of the
+//               support's normal there and at its smooth vertices (no flipped or folded triangle);
+//   input     — the reference's vertices and triangle centres (the samples, each attached to the
+//               working triangle nearest to it) within ε of the new triangles: the other side of
+//               the two-sided bound;
+//   crossing  — no new triangle meets a nearby triangle (a spatial hash of all triangles).
+// The metric kind is a template parameter: isotropic fields run with scalar sizes, anisotropic
+// ones with tensors, and no inner loop asks which.
+#include "anatomesh/remeshing/remesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "anatomesh/core/error.h"
+#include "anatomesh/core/timer.h"
+#include "anatomesh/core/topology.h"
+#include "anatomesh/core/triangle_geometry.h"
+#include "anatomesh/core/triangle_grid.h"
+#include "anatomesh/metric/metric_operations.h"
+#include "anatomesh/support/geometric_support.h"
+#include "feature_curves.h"
+
+namespace anatomesh {
+namespace {
+
+using M = SurfaceMesh;
+using remeshing::CurveLocation;
+using remeshing::FeatureCurves;
+using remeshing::kFeatureEdgeTags;
+
+constexpr double kLongEdge = 1.4142135623730951;   // √2: split above
+constexpr double kShortEdge = 0.7071067811865476;  // 1/√2: collapse below
+// A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
+// after it repair them, so it refuses only what is nearly flat.
+constexpr double kSplitQualityFloor = 0.02;
+// A split puts a point of the support on the edge: its triangles follow the surface better than
+// the ones they replace, even where a coarse input leaves the cone θ; it refuses only folds.
+const double kSplitCone = std::cos(75.0 * 3.14159265358979323846 / 180.0);
+constexpr std::uint32_t kPending = 0xFFFFFFFEu;
+// Points are checked on a grid over each new triangle; between them a flat triangle over a
+// piecewise-flat input can be a little farther, so the checks keep a small margin, and vertices
+// where the support bulges off the input are pulled closer to it.
+constexpr double kCheckMargin = 0.9;
+constexpr double kVertexPull = 0.5;
+// The input's samples are sparser than the grid on new triangles (measured 1.03ε on the femur at
+// 0.9), hence the larger margin.
+constexpr double kInputMargin = 0.8;  // the vertex or triangle a split is about to add
+constexpr std::uint8_t kFixedVertexTags = kVertexCorner | kVertexRequired | kVertexNonManifold;
+constexpr std::uint8_t kLineVertexTags = kVertexRidge | kVertexBoundary;
+
+// ----- the two metric kinds -----------------------------------------------------------------------
+
+struct IsotropicKind {
+  using Value = double;  // the size h (mm)
+  using Size = double;   // what interpolates linearly: h itself
+  static Value from_tensor(const SymmetricMatrix3& m) { return size_range(m)[0]; }
+  static SymmetricMatrix3 to_tensor(Value h) { return SymmetricMatrix3::isotropic(h); }
+  static Size size_of(Value h) { return h; }
+  static Value from_size(Size s) { return s; }
+  static Size blend(const Size& a, double wa, const Size& b, double wb, const Size& c, double wc) { return wa * a + wb * b + wc * c; }
+  // ∫ L/h(t) dt for h linear along the edge.
+  static double length(const Vector3& a, const Vector3& b, Value ha, Value hb) {
+    const double chord = distance(a, b);
+    const double difference = hb - ha;
+    if (std::fabs(difference) < 1e-6 * ha) return 2.0 * chord / (ha + hb);
+    return chord * std::log(hb / ha) / difference;
+  }
+  // Shape in an isotropic metric is the Euclidean shape.
+  static double quality(const Vector3& p0, const Vector3& p1, const Vector3& p2, Value, Value, Value) {
+    return triangle_quality(p0, p1, p2);
+  }
+};
+
+struct AnisotropicKind {
+  using Value = SymmetricMatrix3;
+  using Size = SymmetricMatrix3;  // M^(-1/2), the size tensor of METHOD.md's interpolation
+  static Value from_tensor(const SymmetricMatrix3& m) { return m; }
+  static SymmetricMatrix3 to_tensor(const Value& m) { return m; }
+  static Size size_of(const Value& m) { return metric_power(m, -0.5); }
+  static Value from_size(const Size& s) { return metric_power(s, -2.0); }
+  static Size blend(const Size& a, double wa, const Size& b, double wb, const Size& c, double wc) {
+    return wa * a + wb * b + wc * c;
+  }
+  static double length(const Vector3& a, const Vector3& b, const Value& ma, const Value& mb) { return edge_length(a, b, ma, mb); }
+  static double quality(const Vector3& p0, const Vector3& p1, const Vector3& p2, const Value& m0, const Value& m1, const Value& m2) {
+    return triangle_quality(p0, p1, p2, m0, m1, m2);
+  }
+};
+
+// A triangle as it would be after an operation: its slot (kPending for one a split adds), its
+// vertices (kPending for the split's new vertex) and their positions.
+struct Candidate {
+  std::uint32_t slot = 0;
+  std::array<std::uint32_t, 3> vertices{};
+  std::array<Vector3, 3> points{};
+};
+
+template <class Kind>
+class Remesher {
+ public:
+  using Value = typename Kind::Value;
+
+  Remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>& metric, const GeometricSupport& support, const RemeshOptions& options,
+           double epsilon)
+      : mesh_(mesh),
+        support_(support),
+        reference_(support.mesh()),
+        curves_(support.mesh()),
+        epsilon_(epsilon),
+        epsilon_squared_(epsilon * epsilon),
+        check_epsilon_(kCheckMargin * epsilon),
+        check_epsilon_squared_(check_epsilon_ * check_epsilon_),
+        input_epsilon_squared_(kInputMargin * kInputMargin * epsilon * epsilon),
+        cos_theta_(std::cos(options.normal_angle_deg * 3.14159265358979323846 / 180.0)),
+        min_quality_(options.min_quality) {
+    const std::uint32_t vertex_slots = mesh_.vertex_slot_count();
+    metric_.resize(vertex_slots);
+    reference_size_.resize(vertex_slots);
+    hint_.resize(vertex_slots);
+    curve_.resize(vertex_slots);
+    normal_.resize(vertex_slots);
+    for (std::uint32_t v = 0; v < vertex_slots; ++v) {
+      if (!mesh_.is_vertex_alive(VertexId(v))) continue;
+      metric_[v] = Kind::from_tensor(metric[v]);
+      reference_size_[v] = Kind::size_of(metric_[v]);
+      const Corner corner = mesh_.vertex_corner(VertexId(v));
+      hint_[v] = M::triangle_of(corner).index();
+      if (mesh_.vertex_tags(VertexId(v)) & (kLineVertexTags | kVertexCorner)) {
+        curve_[v] = {Corner::invalid(), 0.0, VertexId(v)};
+      } else {
+        normal_[v] = support_.corner_normal(corner);
+      }
+    }
+    build_samples();
+  }
+
+  // ----- the passes ------------------------------------------------------------------------------
+  std::size_t split_pass();
+  std::size_t collapse_pass();
+  std::size_t flip_pass(double required_gain);
+  std::size_t relocation_pass();
+  std::size_t repair_pass();
+
+  MetricField output_field(const std::vector<std::uint32_t>& old_to_new) const {
+    MetricField field;
+    field.anisotropic = std::is_same_v<Kind, AnisotropicKind>;
+    field.metrics.resize(mesh_.vertex_slot_count());
+    for (std::uint32_t v = 0; v < old_to_new.size(); ++v) {
+      if (old_to_new[v] != M::kNoVertex) field.metrics[old_to_new[v]] = Kind::to_tensor(metric_[v]);
+    }
+    return field;
+  }
+
+  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0;
+  std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusals{};
+  // Split, collapse, flip, relocation: which operation refused, for the debug log.
+  std::array<std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)>, 4> refusals_by_operation{};
+  int operation_ = 0;
+
+ private:
+  void refuse(RemeshRefusal why) {
+    ++refusals[static_cast<std::size_t>(why)];
+    ++refusals_by_operation[operation_][static_cast<std::size_t>(why)];
+  }
+  const Value& metric_of(std::uint32_t v) const { return v == kPending ? pending_metric_ : metric_[v]; }
+  double length(VertexId a, VertexId b) const {
+    return Kind::length(mesh_.position(a), mesh_.position(b), metric_[a.index()], metric_[b.index()]);
+  }
+  double quality_of(const Candidate& k) const {
+    return Kind::quality(k.points[0], k.points[1], k.points[2], metric_of(k.vertices[0]), metric_of(k.vertices[1]), metric_of(k.vertices[2]));
+  }
+  double quality_of(TriangleId t) const {
+    const auto v = mesh_.triangle(t);
+    return Kind::quality(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])), metric_[v[0]],
+                         metric_[v[1]], metric_[v[2]]);
+  }
+  Candidate candidate_of(TriangleId t, VertexId moved, const Vector3& moved_to, VertexId replaced = VertexId::invalid()) const {
+    Candidate k;
+    k.slot = t.index();
+    k.vertices = mesh_.triangle(t);
+    for (int i = 0; i < 3; ++i) {
+      if (replaced.valid() && k.vertices[i] == replaced.index()) k.vertices[i] = moved.index();
+      k.points[i] = k.vertices[i] == moved.index() ? moved_to : mesh_.position(VertexId(k.vertices[i]));
+    }
+    return k;
+  }
+  void gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const {
+    triangles.clear();
+    mesh_.for_each_corner_around(v, [&](Corner c) { triangles.push_back(M::triangle_of(c).index()); });
+  }
+  // The corner c with vertex(next(c)) = a and vertex(prev(c)) = b, or invalid.
+  Corner find_edge(VertexId a, VertexId b) const {
+    Corner found = Corner::invalid();
+    mesh_.for_each_corner_around(a, [&](Corner k) {
+      if (mesh_.vertex(M::next(k)) == b) found = M::prev(k);
+    });
+    return found;
+  }
+
+  // Metric at a point of the support / of a feature line, interpolated over the reference.
+  Value metric_at(const SupportPoint& point) const {
+    const auto v = reference_.triangle(point.triangle);
+    return Kind::from_size(Kind::blend(reference_size_[v[0]], point.barycentric[0], reference_size_[v[1]], point.barycentric[1],
+                                       reference_size_[v[2]], point.barycentric[2]));
+  }
+  Value metric_at(const CurveLocation& location) const {
+    if (!location.edge.valid()) return metric_[location.vertex.index()];
+    const std::uint32_t start = curves_.start_vertex(location.edge).index(), end = curves_.end_vertex(location.edge).index();
+    return Kind::from_size(Kind::blend(reference_size_[start], 1.0 - location.t, reference_size_[end], location.t, reference_size_[end], 0.0));
+  }
+  Vector3 position_at(const CurveLocation& location) const {
+    if (!location.edge.valid()) return reference_.position(location.vertex);
+    return support_.edge_point(location.edge, location.t).position;
+  }
+  double reference_triangle_distance_squared(const Vector3& p, TriangleId t) const {
+    const auto v = reference_.triangle(t);
+    return squared_distance_to_triangle(p, reference_.position(VertexId(v[0])), reference_.position(VertexId(v[1])),
+                                        reference_.position(VertexId(v[2])));
+  }
+  // Squared distance from p to the flat reference, searched from triangle r by descent: each step
+  // looks at every triangle sharing a vertex with the current one (through edges alone the descent
+  // stalls on the ties of a vertex's fan). A local minimum, hence an upper bound of the distance to
+  // the whole reference: the check is conservative. `nearest` receives the triangle it ends on.
+  double flat_distance_squared(const Vector3& p, TriangleId r, TriangleId* nearest = nullptr) const {
+    double best = reference_triangle_distance_squared(p, r);
+    for (int step = 0; step < 32 && best > 0.0; ++step) {
+      TriangleId next = TriangleId::invalid();
+      const auto v = reference_.triangle(r);
+      for (int i = 0; i < 3; ++i) {
+        reference_.for_each_corner_around(VertexId(v[i]), [&](Corner c) {
+          const TriangleId t = M::triangle_of(c);
+          if (t == r) return;
+          const double d = reference_triangle_distance_squared(p, t);
+          if (d < best) {
+            best = d;
+            next = t;
+          }
+        });
+      }
+      if (!next.valid()) break;
+      r = next;
+    }
+    if (nearest) *nearest = r;
+    return best;
+  }
+  // Within ε of the flat reference (the input; the support is its smooth interpolation and may
+  // bulge off it by about ε where the input is coarse, so distances are taken to the flat
+  // triangles); returns the support's normal at the nearest support point, for the cone.
+  bool near_input(const Vector3& p, std::uint32_t hint, Vector3* normal) const {
+    const ClosestPoint closest = hint == kNone ? support_.closest_point(p) : support_.closest_point(p, TriangleId(hint));
+    if (!(flat_distance_squared(p, closest.on_support.triangle) <= check_epsilon_squared_)) return false;
+    if (normal) *normal = closest.on_support.normal;
+    return true;
+  }
+  // Within ε of the flat reference only (the points between the support-checked ones).
+  bool near_flat_input(const Vector3& p, std::uint32_t hint) const {
+    return flat_distance_squared(p, TriangleId(hint)) <= check_epsilon_squared_;
+  }
+  // A point of the support, pulled toward the flat reference when the support bulges farther than
+  // kVertexPull·ε from it (the promise is the distance to the input surface, whose smooth interpolation the
+  // support is): the nearest point of the flat reference, plus kVertexPull·ε toward p.
+  Vector3 within_flat_envelope(const Vector3& p, TriangleId r) const {
+    TriangleId nearest_triangle;
+    const double gap_squared = flat_distance_squared(p, r, &nearest_triangle);
+    if (gap_squared <= kVertexPull * kVertexPull * epsilon_squared_) return p;
+    const auto v = reference_.triangle(nearest_triangle);
+    const Vector3 nearest = closest_point_on_triangle(p, reference_.position(VertexId(v[0])), reference_.position(VertexId(v[1])),
+                                                      reference_.position(VertexId(v[2])));
+    const double gap = std::sqrt(gap_squared);
+    return nearest + (kVertexPull * epsilon_ / gap) * (p - nearest);
+  }
+  std::uint32_t hint_of(std::uint32_t v) const { return v == kPending ? pending_hint_ : hint_[v]; }
+  bool has_normal(std::uint32_t v) const { return v == kPending ? pending_normal_ != Vector3{} : normal_[v] != Vector3{}; }
+  const Vector3& normal_of(std::uint32_t v) const { return v == kPending ? pending_normal_ : normal_[v]; }
+
+  bool check_shapes(const std::vector<Candidate>& changed, double floor) {
+    for (const Candidate& k : changed) {
+      const Vector3 normal = cross(k.points[1] - k.points[0], k.points[2] - k.points[0]);
+      const double scale = squared_norm(k.points[1] - k.points[0]) + squared_norm(k.points[2] - k.points[0]);
+      if (!(squared_norm(normal) > 1e-20 * scale * scale)) {
+        refuse(RemeshRefusal::kNormalCone);
+        return false;
+      }
+      if (!(quality_of(k) >= floor)) {
+        refuse(RemeshRefusal::kQuality);
+        return false;
+      }
+    }
+    return true;
+  }
+  // The surface side: centres and the edges at `moved` (each once, as (moved, next) of a triangle)
+  // near the input, normals in the cone. `extra_edge` (a flip's new edge) is checked too.
+  bool check_surface(const std::vector<Candidate>& changed, std::uint32_t moved, const Vector3* extra_edge, double cos_cone) {
+    // The new or moved vertex itself (a feature line's curve may also leave the flat envelope).
+    for (int i = 0; moved != kNoMovedVertex && i < 3; ++i) {
+      if (changed.front().vertices[i] == moved && !near_input(changed.front().points[i], hint_of(moved), nullptr)) {
+        refuse(RemeshRefusal::kSurfaceEnvelope);
+        return false;
+      }
+    }
+    for (const Candidate& k : changed) {
+      const Vector3 unit = normalized(cross(k.points[1] - k.points[0], k.points[2] - k.points[0]));
+      for (int i = 0; i < 3; ++i) {
+        if (has_normal(k.vertices[i]) && !(dot(unit, normal_of(k.vertices[i])) >= cos_cone)) {
+          refuse(RemeshRefusal::kNormalCone);
+          return false;
+        }
+      }
+      const Vector3 centre = (k.points[0] + k.points[1] + k.points[2]) / 3.0;
+      // Start the search from a smooth vertex's triangle: a feature vertex's may lie on another
+      // sheet (across a ridge), where the walk would stop on the crease. Without one, search globally.
+      std::uint32_t hint = kNone;
+      for (int i = 0; i < 3 && hint == kNone; ++i) {
+        if (has_normal(k.vertices[i])) hint = hint_of(k.vertices[i]);
+      }
+      Vector3 normal;
+      if (!near_input(centre, hint, &normal)) {
+        refuse(RemeshRefusal::kSurfaceEnvelope);
+        return false;
+      }
+      if (!(dot(unit, normal) >= cos_cone)) {
+        refuse(RemeshRefusal::kNormalCone);
+        return false;
+      }
+      // A barycentric grid of step about ε along the longest edge (2 to 8 divisions), against the
+      // flat input: the distance to a piecewise-flat surface does not peak at edge midpoints.
+      const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
+                                                 squared_norm(k.points[0] - k.points[2])}));
+      const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; i + j <= n; ++j) {
+          const int l = n - i - j;
+          if (i == n || j == n || l == n) continue;  // the corners: vertices, checked when placed
+          const Vector3 p = (static_cast<double>(i) * k.points[0] + static_cast<double>(j) * k.points[1] +
+                             static_cast<double>(l) * k.points[2]) / static_cast<double>(n);
+          const std::uint32_t nearest_corner = k.vertices[i >= j && i >= l ? 0 : (j >= l ? 1 : 2)];
+          if (!near_flat_input(p, hint_of(nearest_corner))) {
+            refuse(RemeshRefusal::kSurfaceEnvelope);
+            return false;
+          }
+        }
+      }
+      for (int i = 0; i < 3; ++i) {
+        if (k.vertices[i] != moved) continue;
+        if (!near_input(0.5 * (k.points[i] + k.points[(i + 1) % 3]), hint_of(moved), nullptr)) {
+          refuse(RemeshRefusal::kSurfaceEnvelope);
+          return false;
+        }
+      }
+    }
+    if (extra_edge && !near_input(0.5 * (extra_edge[0] + extra_edge[1]), hint_of(changed.front().vertices[0]), nullptr)) {
+      refuse(RemeshRefusal::kSurfaceEnvelope);
+      return false;
+    }
+    return true;
+  }
+
+  // ----- the input side: samples of the reference attached to working triangles ------------------
+  void build_samples() {
+    sample_head_.assign(mesh_.triangle_slot_count(), kNone);
+    const auto attach = [&](const Vector3& p, std::uint32_t t) {
+      sample_position_.push_back(p);
+      sample_next_.push_back(sample_head_[t]);
+      sample_head_[t] = static_cast<std::uint32_t>(sample_position_.size() - 1);
+    };
+    for (std::uint32_t v = 0; v < mesh_.vertex_slot_count(); ++v) {
+      if (mesh_.is_vertex_alive(VertexId(v))) attach(mesh_.position(VertexId(v)), hint_[v]);
+    }
+    for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+      if (!mesh_.is_triangle_alive(TriangleId(t))) continue;
+      const auto v = mesh_.triangle(TriangleId(t));
+      const Vector3 p[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
+      // A barycentric grid of step about ε along the longest edge (2 to 8 divisions): its interior
+      // points, and the points of each edge once (from the triangle with the smaller corner).
+      const double longest = std::sqrt(std::max({squared_norm(p[1] - p[0]), squared_norm(p[2] - p[1]), squared_norm(p[0] - p[2])}));
+      const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
+      bool owns_edge[3];
+      for (int e = 0; e < 3; ++e) {
+        const Corner c = M::corner(TriangleId(t), e);
+        const Corner across = mesh_.opposite(c);
+        owns_edge[e] = !across.valid() || across.index() > c.index();
+      }
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; i + j <= n; ++j) {
+          const int l = n - i - j;
+          if (i == n || j == n || l == n) continue;  // vertices: attached above
+          // On the edge opposite slot e when that slot's weight is 0.
+          const int edge = i == 0 ? 0 : (j == 0 ? 1 : (l == 0 ? 2 : -1));
+          if (edge >= 0 && !owns_edge[edge]) continue;
+          attach((static_cast<double>(i) * p[0] + static_cast<double>(j) * p[1] + static_cast<double>(l) * p[2]) / static_cast<double>(n), t);
+        }
+      }
+    }
+  }
+  // Every sample of `old_triangles` must be within ε of a changed triangle or of one of `others`
+  // (unchanged triangles); the choice is kept in samples_/targets_ for commit_samples.
+  bool check_input(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
+                   const std::vector<std::uint32_t>& others) {
+    samples_.clear();
+    targets_.clear();
+    for (std::uint32_t t : old_triangles) {
+      for (std::uint32_t s = sample_head_[t]; s != kNone; s = sample_next_[s]) {
+        const Vector3& p = sample_position_[s];
+        double best = std::numeric_limits<double>::infinity();
+        std::uint32_t best_target = 0;
+        for (std::uint32_t i = 0; i < changed.size(); ++i) {
+          const Candidate& k = changed[i];
+          const double d = squared_distance_to_triangle(p, k.points[0], k.points[1], k.points[2]);
+          if (d < best) {
+            best = d;
+            best_target = i;
+          }
+        }
+        for (std::uint32_t i = 0; i < others.size() && best > 0.25 * epsilon_squared_; ++i) {
+          const auto v = mesh_.triangle(TriangleId(others[i]));
+          const double d = squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                                        mesh_.position(VertexId(v[2])));
+          if (d < best) {
+            best = d;
+            best_target = static_cast<std::uint32_t>(changed.size()) + i;
+          }
+        }
+        if (!(best <= input_epsilon_squared_)) {
+          refuse(RemeshRefusal::kInputEnvelope);
+          return false;
+        }
+        samples_.push_back(s);
+        targets_.push_back(best_target);
+      }
+    }
+    return true;
+  }
+  void commit_samples(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
+                      const std::vector<std::uint32_t>& others) {
+    if (sample_head_.size() < mesh_.triangle_slot_count()) sample_head_.resize(mesh_.triangle_slot_count(), kNone);
+    for (std::uint32_t t : old_triangles) sample_head_[t] = kNone;
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+      const std::uint32_t target = targets_[i];
+      const std::uint32_t slot = target < changed.size() ? changed[target].slot : others[target - changed.size()];
+      sample_next_[samples_[i]] = sample_head_[slot];
+      sample_head_[slot] = samples_[i];
+    }
+  }
+
+  bool check_crossings(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded) {
+    for (std::size_t index = 0; index < changed.size(); ++index) {
+      const Candidate& k = changed[index];
+      for (std::size_t other = index + 1; other < changed.size(); ++other) {
+        const Candidate& m = changed[other];
+        if (overlap_beyond_contact(k.points, k.vertices, m.points.data(), m.vertices.data())) {
+          refuse(RemeshRefusal::kSelfIntersection);
+          return false;
+        }
+      }
+      const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
+      const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
+      bool crossing = false;
+      grid_->for_each_near(low, high, [&](std::uint32_t u) {
+        if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+        const auto v = mesh_.triangle(TriangleId(u));
+        const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
+        crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
+      });
+      if (crossing) {
+        refuse(RemeshRefusal::kSelfIntersection);
+        return false;
+      }
+    }
+    return true;
+  }
+  void build_grid() {
+    double total = 0.0;
+    std::size_t count = 0;
+    for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+      if (!mesh_.is_triangle_alive(TriangleId(t))) continue;
+      const auto v = mesh_.triangle(TriangleId(t));
+      total += distance(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])));
+      ++count;
+    }
+    grid_.emplace(2.0 * std::max(total / static_cast<double>(std::max<std::size_t>(count, 1)), 1e-9), mesh_.triangle_slot_count());
+    for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+      if (!mesh_.is_triangle_alive(TriangleId(t))) continue;
+      const auto v = mesh_.triangle(TriangleId(t));
+      grid_->insert(t, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
+    }
+  }
+  void update_grid(const std::vector<std::uint32_t>& removed, const std::vector<Candidate>& changed) {
+    grid_->grow(mesh_.triangle_slot_count());
+    for (std::uint32_t t : removed) grid_->remove(t);
+    for (const Candidate& k : changed) grid_->insert(k.slot, k.points[0], k.points[1], k.points[2]);
+  }
+  void grow_vertex_data() {
+    const std::uint32_t slots = mesh_.vertex_slot_count();
+    if (metric_.size() >= slots) return;
+    metric_.resize(slots);
+    hint_.resize(slots);
+    curve_.resize(slots);
+    normal_.resize(slots);
+  }
+
+  bool try_split(Corner c);
+  bool try_collapse(Corner c);
+  bool try_flip(Corner c, double required_gain);
+  bool try_relocate(VertexId v);
+
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  static constexpr std::uint32_t kNoMovedVertex = 0xFFFFFFFDu;
+
+  SurfaceMesh& mesh_;
+  const GeometricSupport& support_;
+  const SurfaceMesh& reference_;
+  FeatureCurves curves_;
+  double epsilon_, epsilon_squared_, check_epsilon_, check_epsilon_squared_, input_epsilon_squared_, cos_theta_, min_quality_;
+  std::vector<Value> metric_;
+  std::vector<typename Kind::Size> reference_size_;  // per reference vertex
+  std::vector<std::uint32_t> hint_;                  // reference triangle of each working vertex
+  std::vector<CurveLocation> curve_;                 // feature vertices: place on the lines
+  std::vector<Vector3> normal_;                      // smooth vertices: the support's normal; else zero
+  std::optional<TriangleGrid> grid_;
+  std::vector<Vector3> sample_position_;
+  std::vector<std::uint32_t> sample_next_, sample_head_;
+  // The new vertex of a split while it is checked.
+  Value pending_metric_{};
+  std::uint32_t pending_hint_ = 0;
+  Vector3 pending_normal_;
+  // Scratch, reused so the operations do not allocate once warmed up.
+  std::vector<Candidate> changed_;
+  std::vector<std::uint32_t> ball_, others_, old_triangles_, samples_, targets_;
+  struct EdgeEntry {
+    double length;
+    std::uint32_t a, b;
+  };
+  std::vector<EdgeEntry> edges_;
+
+ public:
+  void start_pass() { build_grid(); }
+};
+
+template <class Kind>
+bool Remesher<Kind>::try_split(Corner c) {
+  operation_ = 0;
+  const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c)), x0 = mesh_.vertex(c);
+  const Corner o = mesh_.opposite(c);
+  const std::uint8_t edge = mesh_.edge_tags(c);
+  Vector3 position;
+  CurveLocation location;
+  const bool on_line = edge & kFeatureEdgeTags;
+  if (on_line) {
+    // The middle of the line between a and b, on the reference's edge curves.
+    if (!curve_[a.index()].vertex.valid() && !curve_[a.index()].edge.valid()) {
+      refuse(RemeshRefusal::kFeature);
+      return false;
+    }
+    if ((!curve_[b.index()].vertex.valid() && !curve_[b.index()].edge.valid()) ||
+        !curves_.midpoint(curve_[a.index()], curve_[b.index()], location)) {
+      refuse(RemeshRefusal::kFeature);
+      return false;
+    }
+    position = position_at(location);
+    pending_metric_ = metric_at(location);
+    pending_hint_ = curves_.triangle_near(location).index();
+    pending_normal_ = Vector3{};
+  } else {
+    // From a smooth end's triangle (a feature end's may be across a ridge), else a global search.
+    const Vector3 middle = 0.5 * (mesh_.position(a) + mesh_.position(b));
+    const ClosestPoint closest = has_normal(a.index())   ? support_.closest_point(middle, TriangleId(hint_[a.index()]))
+                                 : has_normal(b.index()) ? support_.closest_point(middle, TriangleId(hint_[b.index()]))
+                                                         : support_.closest_point(middle);
+    position = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
+    pending_metric_ = metric_at(closest.on_support);
+    pending_hint_ = closest.on_support.triangle.index();
+    pending_normal_ = closest.on_support.normal;
+  }
+  changed_.clear();
+  const TriangleId t0 = M::triangle_of(c);
+  changed_.push_back({t0.index(), {x0.index(), a.index(), kPending}, {mesh_.position(x0), mesh_.position(a), position}});
+  changed_.push_back({kPending, {x0.index(), kPending, b.index()}, {mesh_.position(x0), position, mesh_.position(b)}});
+  old_triangles_.assign(1, t0.index());
+  if (o.valid()) {
+    const VertexId x1 = mesh_.vertex(o);
+    const TriangleId t1 = M::triangle_of(o);
+    changed_.push_back({t1.index(), {x1.index(), b.index(), kPending}, {mesh_.position(x1), mesh_.position(b), position}});
+    changed_.push_back({kPending, {x1.index(), kPending, a.index()}, {mesh_.position(x1), position, mesh_.position(a)}});
+    old_triangles_.push_back(t1.index());
+  }
+  if (!check_shapes(changed_, kSplitQualityFloor)) return false;
+  if (!check_surface(changed_, kPending, nullptr, kSplitCone)) return false;
+  others_.clear();
+  if (!check_input(old_triangles_, changed_, others_)) return false;
+  if (!check_crossings(changed_, old_triangles_)) return false;
+
+  const VertexId m = split_edge(mesh_, c, position);
+  grow_vertex_data();
+  metric_[m.index()] = pending_metric_;
+  hint_[m.index()] = pending_hint_;
+  normal_[m.index()] = pending_normal_;
+  curve_[m.index()] = on_line ? location : CurveLocation{};
+  if (on_line) mesh_.set_vertex_tags(m, static_cast<std::uint8_t>(kVertexRidge | ((edge & kEdgeBoundary) ? kVertexBoundary : 0)));
+  // The split's new triangles: T2 across a–x0's new edge from T0, T3 likewise from T1.
+  for (Candidate& k : changed_) {
+    for (auto& v : k.vertices) {
+      if (v == kPending) v = m.index();
+    }
+  }
+  changed_[1].slot = M::triangle_of(mesh_.opposite(M::next(c))).index();
+  if (o.valid()) changed_[3].slot = M::triangle_of(mesh_.opposite(M::next(o))).index();
+  commit_samples(old_triangles_, changed_, others_);
+  update_grid(old_triangles_, changed_);
+  ++splits;
+  return true;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_collapse(Corner c) {
+  operation_ = 1;
+  const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+  const std::uint8_t a_tags = mesh_.vertex_tags(a);
+  const std::uint8_t edge = mesh_.edge_tags(c);
+  if ((a_tags & kFixedVertexTags) || (edge & kEdgeRequired)) {
+    refuse(RemeshRefusal::kFeature);
+    return false;
+  }
+  // A vertex on a feature line only slides along it onto a vertex of the same line.
+  if (a_tags & kLineVertexTags) {
+    if (!(edge & kFeatureEdgeTags) || !(mesh_.vertex_tags(b) & (kLineVertexTags | kVertexCorner))) {
+      refuse(RemeshRefusal::kFeature);
+      return false;
+    }
+  } else if (edge & kFeatureEdgeTags) {
+    refuse(RemeshRefusal::kFeature);
+    return false;
+  }
+  const TriangleId t0 = M::triangle_of(c);
+  const Corner o = mesh_.opposite(c);
+  const TriangleId t1 = o.valid() ? M::triangle_of(o) : TriangleId::invalid();
+  gather_ball(a, ball_);
+  changed_.clear();
+  double old_min_quality = 1.0;
+  const Vector3& pb = mesh_.position(b);
+  for (std::uint32_t t : ball_) {
+    old_min_quality = std::min(old_min_quality, quality_of(TriangleId(t)));
+    if (TriangleId(t) == t0 || TriangleId(t) == t1) continue;
+    changed_.push_back(candidate_of(TriangleId(t), b, pb, a));
+  }
+  // No new edge may be long: the split pass would cut it again (MMG's guard against cycling).
+  for (const Candidate& k : changed_) {
+    for (int i = 0; i < 3; ++i) {
+      if (k.vertices[i] == b.index() && length(b, VertexId(k.vertices[(i + 1) % 3])) > kLongEdge) {
+        refuse(RemeshRefusal::kQuality);
+        return false;
+      }
+    }
+  }
+  if (!check_shapes(changed_, std::min(min_quality_, old_min_quality))) return false;
+  if (check_collapse(mesh_, c) != TopologyRefusal::kNone) {
+    refuse(RemeshRefusal::kTopology);
+    return false;
+  }
+  if (!check_surface(changed_, b.index(), nullptr, cos_theta_)) return false;
+  gather_ball(b, others_);
+  std::erase_if(others_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
+  if (!check_input(ball_, changed_, others_)) return false;
+  if (!check_crossings(changed_, ball_)) return false;
+  commit_samples(ball_, changed_, others_);
+  old_triangles_.clear();
+  old_triangles_.push_back(t0.index());
+  if (t1.valid()) old_triangles_.push_back(t1.index());
+  for (const Candidate& k : changed_) old_triangles_.push_back(k.slot);
+  update_grid(old_triangles_, changed_);
+  collapse_edge(mesh_, c);
+  ++collapses;
+  return true;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_flip(Corner c, double required_gain) {
+  operation_ = 2;
+  const Corner o = mesh_.opposite(c);
+  if (!o.valid() || (mesh_.edge_tags(c) & kFeatureEdgeTags)) return false;
+  if (check_flip(mesh_, c) != TopologyRefusal::kNone) return false;
+  const VertexId x0 = mesh_.vertex(c), x1 = mesh_.vertex(o);
+  const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+  const TriangleId t0 = M::triangle_of(c), t1 = M::triangle_of(o);
+  const double before = std::min(quality_of(t0), quality_of(t1));
+  changed_.clear();
+  changed_.push_back({t0.index(), {x0.index(), a.index(), x1.index()}, {mesh_.position(x0), mesh_.position(a), mesh_.position(x1)}});
+  changed_.push_back({t1.index(), {x1.index(), b.index(), x0.index()}, {mesh_.position(x1), mesh_.position(b), mesh_.position(x0)}});
+  const double after = std::min(quality_of(changed_[0]), quality_of(changed_[1]));
+  if (!(after > required_gain * before)) return false;
+  if (!check_shapes(changed_, std::min(min_quality_, before))) return false;
+  const Vector3 new_edge[2] = {mesh_.position(x0), mesh_.position(x1)};
+  if (!check_surface(changed_, kNoMovedVertex, new_edge, cos_theta_)) return false;
+  old_triangles_.assign({t0.index(), t1.index()});
+  others_.clear();
+  if (!check_input(old_triangles_, changed_, others_)) return false;
+  if (!check_crossings(changed_, old_triangles_)) return false;
+  commit_samples(old_triangles_, changed_, others_);
+  update_grid(old_triangles_, changed_);
+  flip_edge(mesh_, c);
+  ++flips;
+  return true;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_relocate(VertexId v) {
+  operation_ = 3;
+  if (mesh_.vertex_tags(v) & (kFixedVertexTags | kLineVertexTags)) return false;
+  gather_ball(v, ball_);
+  const Vector3 p = mesh_.position(v);
+  const Vector3& n = normal_[v.index()];
+  const Value& metric = metric_[v.index()];
+  // The optimal position in the metric: the mean of the points that would make each triangle of
+  // the ball equilateral in v's metric over its opposite edge (in the tangent plane).
+  Vector3 target;
+  double old_min_quality = 1.0;
+  const SymmetricMatrix3 tensor = Kind::to_tensor(metric);
+  for (std::uint32_t t : ball_) {
+    old_min_quality = std::min(old_min_quality, quality_of(TriangleId(t)));
+    const auto tri = mesh_.triangle(TriangleId(t));
+    int slot = 0;
+    while (tri[slot] != v.index()) ++slot;
+    const Vector3& q1 = mesh_.position(VertexId(tri[(slot + 1) % 3]));
+    const Vector3& q2 = mesh_.position(VertexId(tri[(slot + 2) % 3]));
+    const Vector3 e = q2 - q1;
+    Vector3 w = cross(n, e);  // in the tangent plane, toward v (the triangle (v, q1, q2) turns counter-clockwise)
+    const double ee = tensor.quadratic_form(e);
+    w = w - (dot(e, tensor * w) / ee) * e;
+    const double ww = tensor.quadratic_form(w);
+    if (!(ee > 0.0) || !(ww > 0.0)) return false;
+    target += 0.5 * (q1 + q2) + (0.8660254037844386 * std::sqrt(ee / ww)) * w;
+  }
+  target = target / static_cast<double>(ball_.size());
+  target = target - dot(target - p, n) * n;
+  const ClosestPoint closest = support_.closest_point(target, TriangleId(hint_[v.index()]));
+  const Vector3 moved_to = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
+  if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
+  const Value saved_metric = metric_[v.index()];
+  const Vector3 saved_normal = normal_[v.index()];
+  const std::uint32_t saved_hint = hint_[v.index()];
+  metric_[v.index()] = metric_at(closest.on_support);
+  normal_[v.index()] = closest.on_support.normal;
+  hint_[v.index()] = closest.on_support.triangle.index();
+  changed_.clear();
+  double new_min_quality = 1.0;
+  for (std::uint32_t t : ball_) {
+    changed_.push_back(candidate_of(TriangleId(t), v, moved_to));
+    new_min_quality = std::min(new_min_quality, quality_of(changed_.back()));
+  }
+  const auto restore = [&] {
+    metric_[v.index()] = saved_metric;
+    normal_[v.index()] = saved_normal;
+    hint_[v.index()] = saved_hint;
+    return false;
+  };
+  if (!(new_min_quality > 1.001 * old_min_quality)) return restore();
+  if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cos_theta_)) return restore();
+  others_.clear();
+  if (!check_input(ball_, changed_, others_) || !check_crossings(changed_, ball_)) return restore();
+  commit_samples(ball_, changed_, others_);
+  update_grid(ball_, changed_);
+  mesh_.set_position(v, moved_to);
+  ++relocations;
+  return true;
+}
+
+template <class Kind>
+std::size_t Remesher<Kind>::split_pass() {
+  start_pass();
+  edges_.clear();
+  for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
+    const Corner o = mesh_.opposite(corner);
+    if (o.valid() && o.index() < c) continue;
+    const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
+    const double l = length(a, b);
+    if (l > kLongEdge) edges_.push_back({l, a.index(), b.index()});
+  }
+  // Longest first, so the sizes settle from the coarsest places down.
+  std::sort(edges_.begin(), edges_.end(), [](const EdgeEntry& x, const EdgeEntry& y) { return x.length > y.length; });
+  std::size_t done = 0;
+  for (const EdgeEntry& entry : edges_) {
+    Corner c = find_edge(VertexId(entry.a), VertexId(entry.b));
+    if (!c.valid()) c = find_edge(VertexId(entry.b), VertexId(entry.a));
+    if (!c.valid()) continue;
+    if (try_split(c)) ++done;
+  }
+  return done;
+}
+
+template <class Kind>
+std::size_t Remesher<Kind>::collapse_pass() {
+  start_pass();
+  edges_.clear();
+  for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
+    const Corner o = mesh_.opposite(corner);
+    if (o.valid() && o.index() < c) continue;
+    const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
+    const double l = length(a, b);
+    if (l < kShortEdge) edges_.push_back({l, a.index(), b.index()});
+  }
+  std::sort(edges_.begin(), edges_.end(), [](const EdgeEntry& x, const EdgeEntry& y) { return x.length < y.length; });
+  std::size_t done = 0;
+  for (const EdgeEntry& entry : edges_) {
+    const VertexId a(entry.a), b(entry.b);
+    if (!mesh_.is_vertex_alive(a) || !mesh_.is_vertex_alive(b)) continue;
+    if (!(length(a, b) < kShortEdge)) continue;
+    // Remove a onto b, else b onto a.
+    const Corner forward = find_edge(a, b);
+    if (forward.valid() && try_collapse(forward)) {
+      ++done;
+      continue;
+    }
+    const Corner backward = find_edge(b, a);
+    if (backward.valid() && try_collapse(backward)) ++done;
+  }
+  return done;
+}
+
+template <class Kind>
+std::size_t Remesher<Kind>::flip_pass(double required_gain) {
+  start_pass();
+  std::size_t done = 0;
+  for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
+    const Corner corner(c);
+    if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
+    const Corner o = mesh_.opposite(corner);
+    if (!o.valid() || o.index() < c) continue;
+    if (try_flip(corner, required_gain)) ++done;
+  }
+  return done;
+}
+
+template <class Kind>
+std::size_t Remesher<Kind>::relocation_pass() {
+  start_pass();
+  std::size_t done = 0;
+  for (std::uint32_t v = 0; v < mesh_.vertex_slot_count(); ++v) {
+    if (mesh_.is_vertex_alive(VertexId(v)) && try_relocate(VertexId(v))) ++done;
+  }
+  return done;
+}
+
+template <class Kind>
+std::size_t Remesher<Kind>::repair_pass() {
+  // Triangles still below the floor: every flip that raises the local minimum, every collapse of
+  // one of their edges (both ways) and a move of each of their vertices, under all the checks.
+  start_pass();
+  std::size_t done = 0;
+  for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
+    if (!mesh_.is_triangle_alive(TriangleId(t)) || quality_of(TriangleId(t)) >= min_quality_) continue;
+    bool repaired = false;
+    for (int i = 0; i < 3 && !repaired; ++i) repaired = try_flip(M::corner(TriangleId(t), i), 1.0);
+    for (int i = 0; i < 3 && !repaired; ++i) {
+      const Corner c = M::corner(TriangleId(t), i);
+      const Corner o = mesh_.opposite(c);
+      repaired = try_collapse(c) || (o.valid() && try_collapse(o));
+    }
+    for (int i = 0; i < 3 && !repaired; ++i) {
+      if (!mesh_.is_triangle_alive(TriangleId(t))) break;
+      repaired = try_relocate(mesh_.vertex(M::corner(TriangleId(t), i)));
+    }
+    if (repaired) ++done;
+  }
+  return done;
+}
+
+template <class Kind>
+MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>& metric, const GeometricSupport& support,
+                         const RemeshOptions& options, double epsilon, RemeshReport& report, const Logger& logger) {
+  Remesher<Kind> remesher(mesh, metric, support, options, epsilon);
+  int iteration = 0;
+  for (; iteration < options.iterations; ++iteration) {
+    const std::size_t splits = remesher.split_pass();
+    const std::size_t collapses = remesher.collapse_pass();
+    const std::size_t flips = remesher.flip_pass(1.02);
+    const std::size_t relocations = remesher.relocation_pass();
+    logger.debug("remesh: iteration " + std::to_string(iteration + 1) + ": " + std::to_string(splits) + " splits, " +
+                 std::to_string(collapses) + " collapses, " + std::to_string(flips) + " flips, " + std::to_string(relocations) +
+                 " relocations, " + std::to_string(mesh.triangle_count()) + " triangles");
+    if (splits + collapses + flips == 0) {
+      ++iteration;
+      break;
+    }
+  }
+  for (int round = 0; round < 3; ++round) {
+    if (remesher.repair_pass() == 0) break;
+  }
+  remesher.relocation_pass();
+  static constexpr const char* kOperationNames[4] = {"split", "collapse", "flip", "relocation"};
+  for (int operation = 0; operation < 4; ++operation) {
+    std::string line = std::string("remesh: ") + kOperationNames[operation] + " refusals:";
+    for (std::size_t r = 0; r < remesher.refusals.size(); ++r) {
+      line += " " + std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r))) + " " +
+              std::to_string(remesher.refusals_by_operation[operation][r]);
+    }
+    logger.debug(line);
+  }
+  report.iterations_run = iteration;
+  report.split_count = remesher.splits;
+  report.collapse_count = remesher.collapses;
+  report.flip_count = remesher.flips;
+  report.relocation_count = remesher.relocations;
+  report.refusal_counts = remesher.refusals;
+  const std::vector<std::uint32_t> old_to_new = mesh.compact();
+  return remesher.output_field(old_to_new);
+}
+
+}  // namespace
+
+std::string_view remesh_refusal_name(RemeshRefusal refusal) {
+  switch (refusal) {
+    case RemeshRefusal::kTopology: return "topology";
+    case RemeshRefusal::kFeature: return "feature";
+    case RemeshRefusal::kNormalCone: return "normal_cone";
+    case RemeshRefusal::kQuality: return "quality";
+    case RemeshRefusal::kSurfaceEnvelope: return "surface_envelope";
+    case RemeshRefusal::kInputEnvelope: return "input_envelope";
+    case RemeshRefusal::kSelfIntersection: return "self_intersection";
+    case RemeshRefusal::kCount: break;
+  }
+  return "unknown";
+}
+
+double resolve_remesh_hausdorff(const SurfaceMesh& mesh, const RemeshOptions& options) {
+  if (options.hausdorff.has_value() == options.hausdorff_relative.has_value()) {
+    throw Error("remesh: give exactly one of hausdorff (mm) and hausdorff_relative (fraction of the bounding-box diagonal)");
+  }
+  if (options.hausdorff) {
+    if (!(*options.hausdorff > 0.0)) throw Error("remesh: hausdorff must be positive, got " + std::to_string(*options.hausdorff));
+    return *options.hausdorff;
+  }
+  if (!(*options.hausdorff_relative > 0.0 && *options.hausdorff_relative < 1.0)) {
+    throw Error("remesh: hausdorff_relative must be in (0, 1), got " + std::to_string(*options.hausdorff_relative));
+  }
+  return *options.hausdorff_relative * mesh.bounding_box_diagonal();
+}
+
+MetricField remesh(SurfaceMesh& mesh, const MetricField& metric, const RemeshOptions& options, RemeshReport* report_out,
+                   const Logger& logger) {
+  const Stopwatch stopwatch;
+  const double epsilon = resolve_remesh_hausdorff(mesh, options);
+  if (!(options.normal_angle_deg > 0.0 && options.normal_angle_deg <= 90.0)) {
+    throw Error("remesh: normal_angle_deg must be in (0, 90], got " + std::to_string(options.normal_angle_deg));
+  }
+  if (!(options.ridge_angle_deg > 0.0 && options.ridge_angle_deg < 180.0)) {
+    throw Error("remesh: ridge_angle_deg must be in (0, 180), got " + std::to_string(options.ridge_angle_deg));
+  }
+  if (options.iterations < 1 || options.iterations > 100) throw Error("remesh: iterations must be in [1, 100]");
+  if (!(options.min_quality > 0.0 && options.min_quality < 1.0)) {
+    throw Error("remesh: min_quality must be in (0, 1), got " + std::to_string(options.min_quality));
+  }
+  if (metric.metrics.size() != mesh.vertex_slot_count()) {
+    throw Error("remesh: the metric has " + std::to_string(metric.metrics.size()) + " tensors for " +
+                std::to_string(mesh.vertex_slot_count()) + " vertex slots");
+  }
+  std::vector<SymmetricMatrix3> tensors(mesh.vertex_slot_count());
+  {
+    const std::vector<std::uint32_t> old_to_new = mesh.compact();
+    tensors.resize(mesh.vertex_slot_count());
+    for (std::uint32_t v = 0; v < old_to_new.size(); ++v) {
+      if (old_to_new[v] == M::kNoVertex) continue;
+      const auto range = size_range(metric.metrics[v]);
+      if (!(range[0] > 0.0) || !std::isfinite(range[1])) {
+        throw Error("remesh: the metric of vertex " + std::to_string(v) + " is not positive definite");
+      }
+      tensors[old_to_new[v]] = metric.metrics[v];
+    }
+  }
+  RemeshReport report;
+  report.input_vertex_count = mesh.vertex_count();
+  report.input_triangle_count = mesh.triangle_count();
+  report.hausdorff_mm = epsilon;
+  report.anisotropic = metric.anisotropic;
+  report.features = detect_features(mesh, {.ridge_angle_deg = options.ridge_angle_deg});
+  report.input_unit_mesh = measure_unit_mesh(mesh, {tensors, metric.anisotropic});
+  const Stopwatch support_watch;
+  const GeometricSupport support = GeometricSupport::build(mesh);
+  report.support_seconds = support_watch.seconds();
+  MetricField result = metric.anisotropic ? run_remesher<AnisotropicKind>(mesh, tensors, support, options, epsilon, report, logger)
+                                          : run_remesher<IsotropicKind>(mesh, tensors, support, options, epsilon, report, logger);
+  report.output_vertex_count = mesh.vertex_count();
+  report.output_triangle_count = mesh.triangle_count();
+  report.output_unit_mesh = measure_unit_mesh(mesh, result);
+  report.seconds = stopwatch.seconds();
+  logger.info("remesh: " + std::to_string(report.input_triangle_count) + " -> " + std::to_string(report.output_triangle_count) +
+              " triangles, " + std::to_string(100.0 * report.output_unit_mesh.fraction_unit_edges) + "% unit edges, mean quality " +
+              std::to_string(report.output_unit_mesh.mean_quality));
+  if (report_out) *report_out = report;
+  return result;
+}
+
+}  // namespace anatomesh

@@ -1,0 +1,206 @@
+// The remesher on analytic surfaces and one real scan: unit edges in the metric, shapes, and the
+// promises measured by the verification module (two-sided Hausdorff by dense sampling, exact
+// self-intersection test, topology, per-label area), never by the remesher's own bookkeeping.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "../metric/analytic_surfaces.h"
+#include "anatomesh/core/error.h"
+#include "anatomesh/features/detect_features.h"
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/metric/geometric_metric.h"
+#include "anatomesh/remeshing/remesh.h"
+#include "anatomesh/simplification/simplify.h"
+#include "anatomesh/verification/hausdorff.h"
+#include "anatomesh/verification/self_intersection.h"
+#include "anatomesh/verification/surface_check.h"
+#include "test_support.h"
+
+namespace anatomesh {
+namespace {
+
+MetricField uniform_metric(const SurfaceMesh& mesh, double size) {
+  return {std::vector<SymmetricMatrix3>(mesh.vertex_slot_count(), SymmetricMatrix3::isotropic(size)), false};
+}
+
+std::map<std::int32_t, double> label_areas(const SurfaceMesh& mesh) {
+  std::map<std::int32_t, double> areas;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (mesh.is_triangle_alive(TriangleId(t))) areas[mesh.label(TriangleId(t))] += mesh.triangle_area(TriangleId(t));
+  }
+  return areas;
+}
+
+// The checks every remeshed surface must pass, measured independently.
+void expect_promises_kept(const SurfaceMesh& input, const SurfaceMesh& output, double epsilon) {
+  const HausdorffReport distance = measure_hausdorff(output, input, {.tolerance_mm = epsilon});
+  EXPECT_LE(distance.max_mm, 1.02 * epsilon) << "result->input " << distance.from_first_max_mm << ", input->result "
+                                             << distance.from_second_max_mm;
+  const SurfaceCheckReport before = check_surface(input), after = check_surface(output);
+  EXPECT_TRUE(after.manifold);
+  EXPECT_EQ(after.euler_characteristic, before.euler_characteristic);
+  EXPECT_EQ(after.component_count, before.component_count);
+  EXPECT_EQ(after.closed, before.closed);
+  EXPECT_EQ(after.degenerate_triangle_count, 0u);
+  EXPECT_EQ(find_self_intersections(output).intersecting_pair_count, 0u);
+  EXPECT_EQ(output.validate(), "");
+}
+
+TEST(Remesh, RefinesASphereIntoAUnitMeshOfItsGeometricMetric) {
+  SurfaceMesh mesh = testing::make_icosphere(2, 10.0);  // 320 triangles, edges ~2.6 mm
+  const SurfaceMesh input = mesh;
+  const double epsilon = 0.02;
+  MetricOptions metric_options;
+  metric_options.hausdorff = 0.5 * epsilon;
+  const MetricField metric = compute_metric(mesh, metric_options);
+  RemeshReport report;
+  const MetricField result = remesh(mesh, metric, {.hausdorff = epsilon}, &report);
+  EXPECT_GT(mesh.triangle_count(), 4 * input.triangle_count());
+  EXPECT_EQ(result.metrics.size(), mesh.vertex_slot_count());
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  EXPECT_LT(report.input_unit_mesh.fraction_unit_edges, 0.2);  // the input was far from unit
+  EXPECT_GT(report.split_count, 0u);
+  expect_promises_kept(input, mesh, epsilon);
+}
+
+TEST(Remesh, CoarsensADenseSphereToAUniformSize) {
+  SurfaceMesh mesh = testing::make_icosphere(5, 10.0);  // 20,480 triangles, edges ~0.33 mm
+  const SurfaceMesh input = mesh;
+  RemeshReport report;
+  remesh(mesh, uniform_metric(mesh, 1.5), {.hausdorff = 0.1}, &report);
+  EXPECT_LT(mesh.triangle_count(), input.triangle_count() / 8);
+  EXPECT_GT(report.collapse_count, 0u);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  expect_promises_kept(input, mesh, 0.1);
+}
+
+TEST(Remesh, KeepsCornersAndRidgesOfACube) {
+  SurfaceMesh mesh = testing::make_cube(10.0);  // 12 triangles: every edge a ridge or a diagonal
+  const SurfaceMesh input = mesh;
+  RemeshReport report;
+  remesh(mesh, uniform_metric(mesh, 1.0), {.hausdorff = 0.01}, &report);
+  EXPECT_EQ(report.features.corner_vertex_count, 8u);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  // Every corner is still a vertex, every vertex still on the cube, the area unchanged.
+  const auto box = input.bounding_box();
+  int corners = 0;
+  for (std::uint32_t v = 0; v < mesh.vertex_slot_count(); ++v) {
+    const Vector3& p = mesh.position(VertexId(v));
+    int on_faces = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      on_faces += std::abs(p[axis] - box[0][axis]) < 1e-9 || std::abs(p[axis] - box[1][axis]) < 1e-9;
+    }
+    EXPECT_GE(on_faces, 1) << "vertex " << v << " left the cube";
+    corners += on_faces == 3;
+  }
+  EXPECT_EQ(corners, 8);
+  EXPECT_NEAR(check_surface(mesh).area_mm2, 600.0, 1e-6);
+  expect_promises_kept(input, mesh, 0.01);
+}
+
+TEST(Remesh, CarriesLabelsAndKeepsTheirAreas) {
+  SurfaceMesh mesh = testing::make_icosphere(4, 10.0);
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    const auto v = mesh.triangle(TriangleId(t));
+    const double z = mesh.position(VertexId(v[0])).z + mesh.position(VertexId(v[1])).z + mesh.position(VertexId(v[2])).z;
+    mesh.set_label(TriangleId(t), z > 4.0 ? 7 : 3);
+  }
+  const SurfaceMesh input = mesh;
+  const double epsilon = 0.05;
+  MetricOptions metric_options;
+  metric_options.hausdorff = 0.5 * epsilon;
+  RemeshReport report;
+  remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
+  EXPECT_GT(report.features.label_interface_edge_count, 0u);
+  const auto before = label_areas(input), after = label_areas(mesh);
+  ASSERT_EQ(after.size(), 2u);
+  for (const auto& [label, area] : before) EXPECT_NEAR(after.at(label) / area, 1.0, 0.01) << "label " << label;
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.9);
+  expect_promises_kept(input, mesh, epsilon);
+}
+
+TEST(Remesh, AnisotropicMetricStretchesTrianglesAlongACylinder) {
+  SurfaceMesh mesh = testing::make_cylinder(96, 5.0, 40.0);  // open: its two rims are boundary lines
+  const SurfaceMesh input = mesh;
+  const double epsilon = 0.02;
+  MetricOptions metric_options;
+  metric_options.hausdorff = 0.5 * epsilon;
+  metric_options.h_max = 8.0;
+  metric_options.anisotropic = true;
+  const MetricField anisotropic = compute_metric(mesh, metric_options);
+  SurfaceMesh isotropic_mesh = mesh;
+  metric_options.anisotropic = false;
+  const MetricField isotropic = compute_metric(isotropic_mesh, metric_options);
+  RemeshReport report, isotropic_report;
+  remesh(mesh, anisotropic, {.hausdorff = epsilon}, &report);
+  remesh(isotropic_mesh, isotropic, {.hausdorff = epsilon}, &isotropic_report);
+  EXPECT_TRUE(report.anisotropic);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.9);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.85);
+  // Sizes along the axis are the larger ones: far fewer triangles than the isotropic unit mesh.
+  EXPECT_LT(3 * mesh.triangle_count(), isotropic_mesh.triangle_count());
+  expect_promises_kept(input, mesh, epsilon);
+  expect_promises_kept(input, isotropic_mesh, epsilon);
+}
+
+TEST(Remesh, RejectsBadOptionsAndMetrics) {
+  SurfaceMesh mesh = testing::make_icosphere(1, 1.0);
+  const MetricField metric = uniform_metric(mesh, 0.3);
+  testing::expect_error([&] { remesh(mesh, metric, {}); }, {"exactly one of hausdorff"});
+  testing::expect_error([&] { remesh(mesh, metric, {.hausdorff = 0.1, .hausdorff_relative = 0.01}); }, {"exactly one of hausdorff"});
+  testing::expect_error([&] { remesh(mesh, metric, {.hausdorff = -1.0}); }, {"hausdorff must be positive"});
+  testing::expect_error([&] { remesh(mesh, metric, {.hausdorff = 0.1, .iterations = 0}); }, {"iterations"});
+  testing::expect_error([&] { remesh(mesh, {{SymmetricMatrix3::isotropic(1.0)}, false}, {.hausdorff = 0.1}); },
+                        {"1 tensors for 42 vertex slots"});
+  MetricField singular = metric;
+  singular.metrics[5] = {1, 0, 0, 0, 0, 0};
+  testing::expect_error([&] { remesh(mesh, singular, {.hausdorff = 0.1}); }, {"metric of vertex 5", "not positive definite"});
+}
+
+TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
+  const std::vector<Vector3> points{{0, 0, 0}, {2, 0, 0}, {1, std::sqrt(3.0), 0}};
+  const SurfaceMesh triangle = SurfaceMesh::from_triangles(points, {{0, 1, 2}});
+  UnitMeshReport unit = measure_unit_mesh(triangle, uniform_metric(triangle, 2.0));
+  EXPECT_EQ(unit.edge_count, 3u);
+  EXPECT_NEAR(unit.mean_edge_length, 1.0, 1e-12);
+  EXPECT_NEAR(unit.mean_quality, 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(unit.fraction_unit_edges, 1.0);
+  EXPECT_EQ(unit.length_histogram[4], 3u);  // [0.9, 1.3)
+  unit = measure_unit_mesh(triangle, uniform_metric(triangle, 0.5));
+  EXPECT_NEAR(unit.mean_edge_length, 4.0, 1e-12);
+  EXPECT_DOUBLE_EQ(unit.fraction_unit_edges, 0.0);
+  EXPECT_EQ(unit.length_histogram[7], 3u);  // [2, 5)
+  // Squashed by an anisotropic metric along y: lengths and shape change with it.
+  MetricField squashed{std::vector<SymmetricMatrix3>(3, SymmetricMatrix3{0.25, 0, 0, 4.0, 0, 1.0}), true};
+  unit = measure_unit_mesh(triangle, squashed);
+  EXPECT_LT(unit.mean_quality, 0.9);
+  testing::expect_error([&] { measure_unit_mesh(triangle, uniform_metric(testing::make_cube(), 1.0)); }, {"8 tensors for 3 vertex slots"});
+}
+
+// A real scan: the geometric mesh of the femur at 0.1% of its diagonal, remeshed for its metric.
+TEST(Remesh, RealFemurGeometricMeshBecomesAUnitMesh) {
+  const auto path = testing::shared_data("surfaces/jigsaw_femur.stl");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not here";
+  SurfaceMesh mesh = read_surface(path);
+  simplify(mesh, {.hausdorff_relative = 0.001});
+  mesh.compact();
+  const SurfaceMesh input = mesh;
+  const double epsilon = 0.001 * mesh.bounding_box_diagonal();
+  MetricOptions metric_options;
+  metric_options.hausdorff = 0.5 * epsilon;
+  RemeshReport report;
+  remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  expect_promises_kept(input, mesh, epsilon);
+}
+
+}  // namespace
+}  // namespace anatomesh
