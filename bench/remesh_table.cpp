@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
                   std::string(remesh_refusal_name(static_cast<RemeshRefusal>(top))).c_str(), report.refusal_counts[top],
                   (check.euler_characteristic != input_check.euler_characteristic || !check.manifold) ? " TOPOLOGY CHANGED" : "");
       std::fprintf(stderr, "%s: Hausdorff result->input %.4g, input->result %.4g mm\n", argv[i], distance.from_first_max_mm, distance.from_second_max_mm);
+      std::fprintf(stderr, "%s: remesh %.2f s (support %.2f s), metric %.2f s\n", argv[i], report.seconds, report.support_seconds, metric_report.seconds);
       std::fprintf(stderr, "%s: %d iterations, %zu splits %zu collapses %zu flips %zu relocations; input unit edges %.1f%%, support %.2f s, metric %.2f s\n",
                    argv[i], report.iterations_run, report.split_count, report.collapse_count, report.flip_count, report.relocation_count,
                    100.0 * report.input_unit_mesh.fraction_unit_edges, report.support_seconds, metric_report.seconds);
@@ -104,6 +105,18 @@ int main(int argc, char** argv) {
       for (std::size_t r = 0; r < report.refusal_counts.size(); ++r)
         std::fprintf(stderr, "  %s %zu", std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r))).c_str(), report.refusal_counts[r]);
       std::fprintf(stderr, "\n");
+      if (std::getenv("DIAGNOSE_QUALITY")) {
+        for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+          const auto v = mesh.triangle(TriangleId(t));
+          const Vector3 p[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
+          const double q = triangle_quality(p[0], p[1], p[2]);
+          if (q >= 0.3) continue;
+          std::fprintf(stderr, "  bad %u q %.3f tags %d %d %d edges %d %d %d lengths %.3f %.3f %.3f mm\n", t, q, mesh.vertex_tags(VertexId(v[0])),
+                       mesh.vertex_tags(VertexId(v[1])), mesh.vertex_tags(VertexId(v[2])), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 0)),
+                       mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 1)), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 2)),
+                       anatomesh::distance(p[1], p[2]), anatomesh::distance(p[2], p[0]), anatomesh::distance(p[0], p[1]));
+        }
+      }
       if (std::getenv("DIAGNOSE")) {
         // Brute force: the output points (vertices, centres, edge midpoints) farthest from the input.
         const auto distance_to_input = [&](const Vector3& p) {

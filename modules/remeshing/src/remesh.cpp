@@ -142,6 +142,13 @@ class Remesher {
         normal_[v] = support_.corner_normal(corner);
       }
     }
+    prepared_reference_.resize(reference_.triangle_slot_count());
+    for (std::uint32_t t = 0; t < reference_.triangle_slot_count(); ++t) {
+      if (!reference_.is_triangle_alive(TriangleId(t))) continue;
+      const auto v = reference_.triangle(TriangleId(t));
+      prepared_reference_[t] = PreparedTriangle(reference_.position(VertexId(v[0])), reference_.position(VertexId(v[1])),
+                                                reference_.position(VertexId(v[2])));
+    }
     build_samples();
   }
 
@@ -224,9 +231,43 @@ class Remesher {
     return support_.edge_point(location.edge, location.t).position;
   }
   double reference_triangle_distance_squared(const Vector3& p, TriangleId t) const {
-    const auto v = reference_.triangle(t);
-    return squared_distance_to_triangle(p, reference_.position(VertexId(v[0])), reference_.position(VertexId(v[1])),
-                                        reference_.position(VertexId(v[2])));
+    return prepared_reference_[t.index()].squared_distance(p);
+  }
+  // Whether p is within sqrt(bound) of the flat reference, by the descent below from `start`,
+  // stopping at the first triangle within the bound; `start` receives the triangle it ended on
+  // (the next nearby query's start).
+  bool flat_within(const Vector3& p, TriangleId& start, double bound) const {
+    if (prepared_reference_[start.index()].within(p, bound)) return true;
+    TriangleId r = start;
+    double best = reference_triangle_distance_squared(p, r);
+    for (int step = 0; step < 32; ++step) {
+      TriangleId next = TriangleId::invalid();
+      const auto v = reference_.triangle(r);
+      bool found = false;
+      for (int i = 0; i < 3 && !found; ++i) {
+        reference_.for_each_corner_around(VertexId(v[i]), [&](Corner c) {
+          if (found) return;
+          const TriangleId t = M::triangle_of(c);
+          if (t == r) return;
+          const double d = reference_triangle_distance_squared(p, t);
+          if (d <= bound) {
+            found = true;
+            next = t;
+          } else if (d < best) {
+            best = d;
+            next = t;
+          }
+        });
+      }
+      if (found) {
+        start = next;
+        return true;
+      }
+      if (!next.valid()) break;
+      r = next;
+    }
+    start = r;
+    return false;
   }
   // Squared distance from p to the flat reference, searched from triangle r by descent: each step
   // looks at every triangle sharing a vertex with the current one (through edges alone the descent
@@ -259,14 +300,13 @@ class Remesher {
   // triangles); returns the support's normal at the nearest support point, for the cone.
   bool near_input(const Vector3& p, std::uint32_t hint, Vector3* normal) const {
     const ClosestPoint closest = hint == kNone ? support_.closest_point(p) : support_.closest_point(p, TriangleId(hint));
-    if (!(flat_distance_squared(p, closest.on_support.triangle) <= check_epsilon_squared_)) return false;
+    TriangleId start = closest.on_support.triangle;
+    if (!flat_within(p, start, check_epsilon_squared_)) return false;
     if (normal) *normal = closest.on_support.normal;
     return true;
   }
   // Within ε of the flat reference only (the points between the support-checked ones).
-  bool near_flat_input(const Vector3& p, std::uint32_t hint) const {
-    return flat_distance_squared(p, TriangleId(hint)) <= check_epsilon_squared_;
-  }
+  bool near_flat_input(const Vector3& p, TriangleId& start) const { return flat_within(p, start, check_epsilon_squared_); }
   // A point of the support, pulled toward the flat reference when the support bulges farther than
   // kVertexPull·ε from it (the promise is the distance to the input surface, whose smooth interpolation the
   // support is): the nearest point of the flat reference, plus kVertexPull·ε toward p.
@@ -283,6 +323,21 @@ class Remesher {
   std::uint32_t hint_of(std::uint32_t v) const { return v == kPending ? pending_hint_ : hint_[v]; }
   bool has_normal(std::uint32_t v) const { return v == kPending ? pending_normal_ != Vector3{} : normal_[v] != Vector3{}; }
   const Vector3& normal_of(std::uint32_t v) const { return v == kPending ? pending_normal_ : normal_[v]; }
+
+  // The cone the replaced triangles keep: θ, or their own worst deviation where a coarse input
+  // already leaves θ (a unit mesh of a tight curvature can), but never beyond kSplitCone — so an
+  // operation never makes the normals worse than they were, and never folds.
+  double cone_of(const std::vector<std::uint32_t>& triangles) const {
+    double worst = 1.0;
+    for (std::uint32_t t : triangles) {
+      const auto v = mesh_.triangle(TriangleId(t));
+      const Vector3 unit = normalized(mesh_.triangle_normal_unnormalized(TriangleId(t)));
+      for (int i = 0; i < 3; ++i) {
+        if (normal_[v[i]] != Vector3{}) worst = std::min(worst, dot(unit, normal_[v[i]]));
+      }
+    }
+    return std::max(kSplitCone, std::min(cos_theta_, worst));
+  }
 
   bool check_shapes(const std::vector<Candidate>& changed, double floor) {
     for (const Candidate& k : changed) {
@@ -304,7 +359,8 @@ class Remesher {
   bool check_surface(const std::vector<Candidate>& changed, std::uint32_t moved, const Vector3* extra_edge, double cos_cone) {
     // The new or moved vertex itself (a feature line's curve may also leave the flat envelope).
     for (int i = 0; moved != kNoMovedVertex && i < 3; ++i) {
-      if (changed.front().vertices[i] == moved && !near_input(changed.front().points[i], hint_of(moved), nullptr)) {
+      TriangleId start(hint_of(moved));
+      if (changed.front().vertices[i] == moved && !near_flat_input(changed.front().points[i], start)) {
         refuse(RemeshRefusal::kSurfaceEnvelope);
         return false;
       }
@@ -317,35 +373,38 @@ class Remesher {
           return false;
         }
       }
-      const Vector3 centre = (k.points[0] + k.points[1] + k.points[2]) / 3.0;
-      // Start the search from a smooth vertex's triangle: a feature vertex's may lie on another
-      // sheet (across a ridge), where the walk would stop on the crease. Without one, search globally.
-      std::uint32_t hint = kNone;
-      for (int i = 0; i < 3 && hint == kNone; ++i) {
-        if (has_normal(k.vertices[i])) hint = hint_of(k.vertices[i]);
-      }
-      Vector3 normal;
-      if (!near_input(centre, hint, &normal)) {
-        refuse(RemeshRefusal::kSurfaceEnvelope);
-        return false;
-      }
-      if (!(dot(unit, normal) >= cos_cone)) {
-        refuse(RemeshRefusal::kNormalCone);
-        return false;
+      // The cone at the smooth vertices above is the paper's P1. A triangle with only feature
+      // vertices (on ridges, corners, boundaries) has none: its normal is compared with the
+      // support's at its centre instead, found by a global search (a feature vertex's triangle may
+      // lie across a ridge, where a walk would stop on the crease).
+      if (!has_normal(k.vertices[0]) && !has_normal(k.vertices[1]) && !has_normal(k.vertices[2])) {
+        const Vector3 centre = (k.points[0] + k.points[1] + k.points[2]) / 3.0;
+        Vector3 normal;
+        if (!near_input(centre, kNone, &normal)) {
+          refuse(RemeshRefusal::kSurfaceEnvelope);
+          return false;
+        }
+        if (!(dot(unit, normal) >= cos_cone)) {
+          refuse(RemeshRefusal::kNormalCone);
+          return false;
+        }
       }
       // A barycentric grid of step about ε along the longest edge (2 to 8 divisions), against the
       // flat input: the distance to a piecewise-flat surface does not peak at edge midpoints.
       const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
                                                  squared_norm(k.points[0] - k.points[2])}));
       const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
+      TriangleId start = TriangleId::invalid();
       for (int i = 0; i <= n; ++i) {
         for (int j = 0; i + j <= n; ++j) {
           const int l = n - i - j;
           if (i == n || j == n || l == n) continue;  // the corners: vertices, checked when placed
           const Vector3 p = (static_cast<double>(i) * k.points[0] + static_cast<double>(j) * k.points[1] +
                              static_cast<double>(l) * k.points[2]) / static_cast<double>(n);
-          const std::uint32_t nearest_corner = k.vertices[i >= j && i >= l ? 0 : (j >= l ? 1 : 2)];
-          if (!near_flat_input(p, hint_of(nearest_corner))) {
+          // Start from the previous point's triangle (the grid walks in small steps), the first time
+          // from the nearest corner's.
+          if (!start.valid()) start = TriangleId(hint_of(k.vertices[i >= j && i >= l ? 0 : (j >= l ? 1 : 2)]));
+          if (!near_flat_input(p, start)) {
             refuse(RemeshRefusal::kSurfaceEnvelope);
             return false;
           }
@@ -353,13 +412,15 @@ class Remesher {
       }
       for (int i = 0; i < 3; ++i) {
         if (k.vertices[i] != moved) continue;
-        if (!near_input(0.5 * (k.points[i] + k.points[(i + 1) % 3]), hint_of(moved), nullptr)) {
+        TriangleId middle_start(hint_of(moved));
+        if (!near_flat_input(0.5 * (k.points[i] + k.points[(i + 1) % 3]), middle_start)) {
           refuse(RemeshRefusal::kSurfaceEnvelope);
           return false;
         }
       }
     }
-    if (extra_edge && !near_input(0.5 * (extra_edge[0] + extra_edge[1]), hint_of(changed.front().vertices[0]), nullptr)) {
+    TriangleId extra_start(hint_of(changed.front().vertices[0]));
+    if (extra_edge && !near_flat_input(0.5 * (extra_edge[0] + extra_edge[1]), extra_start)) {
       refuse(RemeshRefusal::kSurfaceEnvelope);
       return false;
     }
@@ -409,34 +470,33 @@ class Remesher {
                    const std::vector<std::uint32_t>& others) {
     samples_.clear();
     targets_.clear();
+    prepared_changed_.clear();
+    for (const Candidate& k : changed) prepared_changed_.emplace_back(k.points[0], k.points[1], k.points[2]);
     for (std::uint32_t t : old_triangles) {
+      // The changed triangle in the sample's own slot first: first fit is enough for the bound,
+      // and most samples stay where they were.
+      std::uint32_t own = 0;
+      while (own < changed.size() && changed[own].slot != t) ++own;
       for (std::uint32_t s = sample_head_[t]; s != kNone; s = sample_next_[s]) {
         const Vector3& p = sample_position_[s];
-        double best = std::numeric_limits<double>::infinity();
-        std::uint32_t best_target = 0;
-        for (std::uint32_t i = 0; i < changed.size(); ++i) {
-          const Candidate& k = changed[i];
-          const double d = squared_distance_to_triangle(p, k.points[0], k.points[1], k.points[2]);
-          if (d < best) {
-            best = d;
-            best_target = i;
-          }
+        std::uint32_t target = kNone;
+        if (own < changed.size() && prepared_changed_[own].within(p, input_epsilon_squared_)) target = own;
+        for (std::uint32_t i = 0; i < changed.size() && target == kNone; ++i) {
+          if (i != own && prepared_changed_[i].within(p, input_epsilon_squared_)) target = i;
         }
-        for (std::uint32_t i = 0; i < others.size() && best > 0.25 * epsilon_squared_; ++i) {
+        for (std::uint32_t i = 0; i < others.size() && target == kNone; ++i) {
           const auto v = mesh_.triangle(TriangleId(others[i]));
-          const double d = squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
-                                                        mesh_.position(VertexId(v[2])));
-          if (d < best) {
-            best = d;
-            best_target = static_cast<std::uint32_t>(changed.size()) + i;
+          if (squared_distance_to_triangle(p, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                           mesh_.position(VertexId(v[2]))) <= input_epsilon_squared_) {
+            target = static_cast<std::uint32_t>(changed.size()) + i;
           }
         }
-        if (!(best <= input_epsilon_squared_)) {
+        if (target == kNone) {
           refuse(RemeshRefusal::kInputEnvelope);
           return false;
         }
         samples_.push_back(s);
-        targets_.push_back(best_target);
+        targets_.push_back(target);
       }
     }
     return true;
@@ -509,10 +569,11 @@ class Remesher {
     normal_.resize(slots);
   }
 
-  bool try_split(Corner c);
+  bool try_split(Corner c, double quality_floor = kSplitQualityFloor);
   bool try_collapse(Corner c);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v);
+  bool try_relocate_on_line(VertexId v);
 
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   static constexpr std::uint32_t kNoMovedVertex = 0xFFFFFFFDu;
@@ -536,6 +597,7 @@ class Remesher {
   Vector3 pending_normal_;
   // Scratch, reused so the operations do not allocate once warmed up.
   std::vector<Candidate> changed_;
+  std::vector<PreparedTriangle> prepared_reference_, prepared_changed_;
   std::vector<std::uint32_t> ball_, others_, old_triangles_, samples_, targets_;
   struct EdgeEntry {
     double length;
@@ -548,7 +610,7 @@ class Remesher {
 };
 
 template <class Kind>
-bool Remesher<Kind>::try_split(Corner c) {
+bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
   operation_ = 0;
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c)), x0 = mesh_.vertex(c);
   const Corner o = mesh_.opposite(c);
@@ -594,7 +656,7 @@ bool Remesher<Kind>::try_split(Corner c) {
     changed_.push_back({kPending, {x1.index(), kPending, a.index()}, {mesh_.position(x1), position, mesh_.position(a)}});
     old_triangles_.push_back(t1.index());
   }
-  if (!check_shapes(changed_, kSplitQualityFloor)) return false;
+  if (!check_shapes(changed_, quality_floor)) return false;
   if (!check_surface(changed_, kPending, nullptr, kSplitCone)) return false;
   others_.clear();
   if (!check_input(old_triangles_, changed_, others_)) return false;
@@ -667,7 +729,7 @@ bool Remesher<Kind>::try_collapse(Corner c) {
     refuse(RemeshRefusal::kTopology);
     return false;
   }
-  if (!check_surface(changed_, b.index(), nullptr, cos_theta_)) return false;
+  if (!check_surface(changed_, b.index(), nullptr, cone_of(ball_))) return false;
   gather_ball(b, others_);
   std::erase_if(others_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
   if (!check_input(ball_, changed_, others_)) return false;
@@ -700,8 +762,8 @@ bool Remesher<Kind>::try_flip(Corner c, double required_gain) {
   if (!(after > required_gain * before)) return false;
   if (!check_shapes(changed_, std::min(min_quality_, before))) return false;
   const Vector3 new_edge[2] = {mesh_.position(x0), mesh_.position(x1)};
-  if (!check_surface(changed_, kNoMovedVertex, new_edge, cos_theta_)) return false;
   old_triangles_.assign({t0.index(), t1.index()});
+  if (!check_surface(changed_, kNoMovedVertex, new_edge, cone_of(old_triangles_))) return false;
   others_.clear();
   if (!check_input(old_triangles_, changed_, others_)) return false;
   if (!check_crossings(changed_, old_triangles_)) return false;
@@ -742,9 +804,28 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
   }
   target = target / static_cast<double>(ball_.size());
   target = target - dot(target - p, n) * n;
+  // A cheap first look, in the tangent plane with v's metric: most vertices of a settled mesh do
+  // not gain, and the projection onto the support costs more than this.
+  // Where the full step does not gain (the mean of the ideal points can be a compromise that
+  // leaves the worst triangle as it is), half and a quarter of it are tried.
+  {
+    const Vector3 step = target - p;
+    bool gains = false;
+    for (const double fraction : {1.0, 0.5, 0.25}) {
+      target = p + fraction * step;
+      double tangent_min_quality = 1.0;
+      for (std::uint32_t t : ball_) tangent_min_quality = std::min(tangent_min_quality, quality_of(candidate_of(TriangleId(t), v, target)));
+      if (tangent_min_quality > 1.001 * old_min_quality) {
+        gains = true;
+        break;
+      }
+    }
+    if (!gains) return false;
+  }
   const ClosestPoint closest = support_.closest_point(target, TriangleId(hint_[v.index()]));
   const Vector3 moved_to = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
   if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
+  const double cone = cone_of(ball_);  // before v takes its new normal
   const Value saved_metric = metric_[v.index()];
   const Vector3 saved_normal = normal_[v.index()];
   const std::uint32_t saved_hint = hint_[v.index()];
@@ -764,12 +845,74 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
     return false;
   };
   if (!(new_min_quality > 1.001 * old_min_quality)) return restore();
-  if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cos_theta_)) return restore();
+  if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cone)) return restore();
   others_.clear();
   if (!check_input(ball_, changed_, others_) || !check_crossings(changed_, ball_)) return restore();
   commit_samples(ball_, changed_, others_);
   update_grid(ball_, changed_);
   mesh_.set_position(v, moved_to);
+  ++relocations;
+  return true;
+}
+
+// A vertex of a feature line moves along it: to the middle of the line between its two
+// neighbours on the line, on the reference's edge curves (its metric taken there).
+template <class Kind>
+bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
+  operation_ = 3;
+  const std::uint8_t tags = mesh_.vertex_tags(v);
+  if ((tags & kFixedVertexTags) || !(tags & kLineVertexTags)) return false;
+  const CurveLocation& here = curve_[v.index()];
+  if (!here.edge.valid() && !here.vertex.valid()) return false;
+  VertexId ends[2];
+  int count = 0;
+  gather_ball(v, ball_);
+  mesh_.for_each_corner_around(v, [&](Corner c) {
+    // The edge v–vertex(next(c)) is opposite prev(c); a boundary fan's last edge is opposite next(c).
+    for (const Corner edge : {M::prev(c), M::next(c)}) {
+      if (!(mesh_.edge_tags(edge) & kFeatureEdgeTags)) continue;
+      const VertexId other = edge == M::prev(c) ? mesh_.vertex(M::next(c)) : mesh_.vertex(M::prev(c));
+      if ((count == 0 || ends[0] != other) && (count < 2 || ends[1] != other)) {
+        if (count < 2) ends[count] = other;
+        ++count;
+      }
+    }
+  });
+  if (count != 2) return false;
+  CurveLocation target;
+  const CurveLocation& first = curve_[ends[0].index()];
+  const CurveLocation& second = curve_[ends[1].index()];
+  if ((!first.edge.valid() && !first.vertex.valid()) || (!second.edge.valid() && !second.vertex.valid())) return false;
+  if (!curves_.midpoint(first, second, target)) return false;
+  const Vector3 moved_to = position_at(target);
+  const Vector3 p = mesh_.position(v);
+  if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
+  double old_min_quality = 1.0;
+  for (std::uint32_t t : ball_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(t)));
+  const double cone = cone_of(ball_);
+  const Value saved_metric = metric_[v.index()];
+  const std::uint32_t saved_hint = hint_[v.index()];
+  metric_[v.index()] = metric_at(target);
+  hint_[v.index()] = curves_.triangle_near(target).index();
+  changed_.clear();
+  double new_min_quality = 1.0;
+  for (std::uint32_t t : ball_) {
+    changed_.push_back(candidate_of(TriangleId(t), v, moved_to));
+    new_min_quality = std::min(new_min_quality, quality_of(changed_.back()));
+  }
+  const auto restore = [&] {
+    metric_[v.index()] = saved_metric;
+    hint_[v.index()] = saved_hint;
+    return false;
+  };
+  if (!(new_min_quality > 1.001 * old_min_quality)) return restore();
+  if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cone)) return restore();
+  others_.clear();
+  if (!check_input(ball_, changed_, others_) || !check_crossings(changed_, ball_)) return restore();
+  commit_samples(ball_, changed_, others_);
+  update_grid(ball_, changed_);
+  mesh_.set_position(v, moved_to);
+  curve_[v.index()] = target;
   ++relocations;
   return true;
 }
@@ -849,7 +992,8 @@ std::size_t Remesher<Kind>::relocation_pass() {
   start_pass();
   std::size_t done = 0;
   for (std::uint32_t v = 0; v < mesh_.vertex_slot_count(); ++v) {
-    if (mesh_.is_vertex_alive(VertexId(v)) && try_relocate(VertexId(v))) ++done;
+    if (!mesh_.is_vertex_alive(VertexId(v))) continue;
+    if (mesh_.vertex_tags(VertexId(v)) & kLineVertexTags ? try_relocate_on_line(VertexId(v)) : try_relocate(VertexId(v))) ++done;
   }
   return done;
 }
@@ -871,7 +1015,24 @@ std::size_t Remesher<Kind>::repair_pass() {
     }
     for (int i = 0; i < 3 && !repaired; ++i) {
       if (!mesh_.is_triangle_alive(TriangleId(t))) break;
-      repaired = try_relocate(mesh_.vertex(M::corner(TriangleId(t), i)));
+      const VertexId corner_vertex = mesh_.vertex(M::corner(TriangleId(t), i));
+      repaired = mesh_.vertex_tags(corner_vertex) & kLineVertexTags ? try_relocate_on_line(corner_vertex) : try_relocate(corner_vertex);
+    }
+    // Insertion: split the longest edge (on a feature line, at the line's curve) when every new
+    // triangle beats this one — the way out where corners and ridges leave nothing to collapse.
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) {
+      int longest = 0;
+      double longest_length = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const Corner c = M::corner(TriangleId(t), i);
+        const double l = length(mesh_.vertex(M::next(c)), mesh_.vertex(M::prev(c)));
+        if (l > longest_length) {
+          longest_length = l;
+          longest = i;
+        }
+      }
+      const double quality = quality_of(TriangleId(t));
+      repaired = try_split(M::corner(TriangleId(t), longest), std::max(kSplitQualityFloor, 1.05 * quality));
     }
     if (repaired) ++done;
   }
