@@ -20,6 +20,7 @@
 #include "anatomesh/mesh_io/solution_io.h"
 #include "anatomesh/metric/geometric_metric.h"
 #include "anatomesh/remeshing/remesh.h"
+#include "anatomesh/features/detect_features.h"
 #include "anatomesh/simplification/simplify.h"
 #include "anatomesh/verification/hausdorff.h"
 #include "anatomesh/verification/quality.h"
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
       MetricReport metric_report;
       const MetricField metric = compute_metric(mesh, metric_options, &metric_report);
       RemeshReport report;
-      const MetricField result = remesh(mesh, metric, {.hausdorff_relative = relative}, &report, StderrLogger());
+      const MetricField result = remesh(mesh, metric, {.hausdorff_relative = relative, .normal_angle_deg = std::getenv("NORMAL_ANGLE") ? std::atof(std::getenv("NORMAL_ANGLE")) : 45.0}, &report, StderrLogger());
       const double seconds = watch.seconds();
       const HausdorffReport distance = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
       const SelfIntersectionReport crossings = find_self_intersections(mesh, 10);
@@ -80,7 +81,15 @@ int main(int argc, char** argv) {
       const SurfaceCheckReport check = check_surface(mesh);
       const auto before = label_areas(input), after = label_areas(mesh);
       double worst_area_change = 0.0;
-      for (const auto& [label, area] : before) worst_area_change = std::max(worst_area_change, std::abs(after.count(label) ? after.at(label) / area - 1.0 : 1.0));
+      std::int32_t worst_label = 0;
+      for (const auto& [label, area] : before) {
+        const double change = std::abs(after.count(label) ? after.at(label) / area - 1.0 : 1.0);
+        if (change > worst_area_change) {
+          worst_area_change = change;
+          worst_label = label;
+        }
+      }
+      if (!before.empty()) std::fprintf(stderr, "%s: worst label %d: area %.4g -> %.4g mm2\n", argv[i], worst_label, before.at(worst_label), after.count(worst_label) ? after.at(worst_label) : 0.0);
       std::size_t top = 0;
       for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
         if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;
@@ -105,6 +114,38 @@ int main(int argc, char** argv) {
       for (std::size_t r = 0; r < report.refusal_counts.size(); ++r)
         std::fprintf(stderr, "  %s %zu", std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r))).c_str(), report.refusal_counts[r]);
       std::fprintf(stderr, "\n");
+      if (std::getenv("DIAGNOSE_INPUT")) {
+        // Brute force: the input points farthest from the result.
+        SurfaceMesh tagged = input;
+        detect_features(tagged, {});
+        int shown = 0;
+        for (std::uint32_t t = 0; t < input.triangle_slot_count() && shown < 15; ++t) {
+          const auto v = input.triangle(TriangleId(t));
+          const Vector3 p[3] = {input.position(VertexId(v[0])), input.position(VertexId(v[1])), input.position(VertexId(v[2]))};
+          double worst = 0.0;
+          int wi = 0, wj = 0;
+          const int n = 16;
+          for (int a = 0; a <= n; ++a) {
+            for (int b = 0; a + b <= n; ++b) {
+              const Vector3 q = p[0] + (double(a) / n) * (p[1] - p[0]) + (double(b) / n) * (p[2] - p[0]);
+              double best = 1e300;
+              for (std::uint32_t u = 0; u < mesh.triangle_slot_count(); ++u) {
+                const auto w = mesh.triangle(TriangleId(u));
+                best = std::min(best, squared_distance_to_triangle(q, mesh.position(VertexId(w[0])), mesh.position(VertexId(w[1])), mesh.position(VertexId(w[2]))));
+              }
+              if (best > worst) { worst = best; wi = a; wj = b; }
+            }
+          }
+          worst = std::sqrt(worst);
+          if (worst > 1.01 * report.hausdorff_mm) {
+            std::fprintf(stderr, "  input triangle %u worst %.3f eps at (%d,%d)/16, vertex tags %d %d %d, edge tags %d %d %d, longest edge %.3g mm\n", t, worst / report.hausdorff_mm, wi, wj,
+                         tagged.vertex_tags(VertexId(v[0])), tagged.vertex_tags(VertexId(v[1])), tagged.vertex_tags(VertexId(v[2])),
+                         tagged.edge_tags(SurfaceMesh::corner(TriangleId(t), 0)), tagged.edge_tags(SurfaceMesh::corner(TriangleId(t), 1)), tagged.edge_tags(SurfaceMesh::corner(TriangleId(t), 2)),
+                         std::max({anatomesh::distance(p[0], p[1]), anatomesh::distance(p[1], p[2]), anatomesh::distance(p[2], p[0])}));
+            ++shown;
+          }
+        }
+      }
       if (std::getenv("DIAGNOSE_QUALITY")) {
         for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
           const auto v = mesh.triangle(TriangleId(t));

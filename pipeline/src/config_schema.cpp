@@ -180,8 +180,9 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges (MMG's ar): remeshed along their curves, "
        "with their corners kept.", ""},
-      {"remesh", "normal_angle_deg", ValueType::kReal, "deg", 30.0, 1.0, 90.0, {},
-       "Normal cone theta: every new triangle within this angle of the support's normal at its centre and its smooth vertices.", ""},
+      {"remesh", "normal_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 90.0, {},
+       "Normal cone theta: every new triangle within this angle of the support's normal at its smooth vertices (at its "
+       "centre when it has none), or no farther than the triangles it replaces.", ""},
       {"remesh", "min_quality", ValueType::kReal, "", 0.3, 0.01, 0.99, {},
        "Quality floor in the metric for collapses, flips and moves, unless the triangles replaced were worse.", ""},
       {"remesh", "iterations", ValueType::kInteger, "", std::int64_t{10}, 1, 100, {},

@@ -1,5 +1,5 @@
 anatomesh_add_test(remeshing_tests SOURCES remesh_test.cpp
-  LIBRARIES anatomesh_remeshing anatomesh_metric anatomesh_simplification anatomesh_verification anatomesh_mesh_io anatomesh_features)
+  LIBRARIES anatomesh_remeshing anatomesh_metric anatomesh_simplification anatomesh_verification anatomesh_volume anatomesh_mesh_io anatomesh_features)
 # The subcommand and the pipeline stage, through the executable.
 anatomesh_add_test(remesh_cli_tests
   SOURCES remesh_cli_test.cpp

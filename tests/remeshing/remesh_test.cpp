@@ -15,6 +15,7 @@
 #include "anatomesh/verification/hausdorff.h"
 #include "anatomesh/verification/self_intersection.h"
 #include "anatomesh/verification/surface_check.h"
+#include "anatomesh/volume/tetrahedralize.h"
 #include "test_support.h"
 
 namespace anatomesh {
@@ -183,15 +184,19 @@ TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
   testing::expect_error([&] { measure_unit_mesh(triangle, uniform_metric(testing::make_cube(), 1.0)); }, {"8 tensors for 3 vertex slots"});
 }
 
-// A real scan: the geometric mesh of the femur at 0.1% of its diagonal, remeshed for its metric.
-TEST(Remesh, RealFemurGeometricMeshBecomesAUnitMesh) {
+// A real scan: the geometric mesh of the femur at 0.1% and 0.5% of its diagonal, remeshed for its
+// metric, then tetrahedralized with the pre-flight checks on and no repair of any kind.
+class RealFemur : public ::testing::TestWithParam<double> {};
+
+TEST_P(RealFemur, GeometricMeshBecomesAUnitMeshThatTetGenFills) {
   const auto path = testing::shared_data("surfaces/jigsaw_femur.stl");
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not here";
+  const double relative = GetParam();
   SurfaceMesh mesh = read_surface(path);
-  simplify(mesh, {.hausdorff_relative = 0.001});
+  simplify(mesh, {.hausdorff_relative = relative});
   mesh.compact();
   const SurfaceMesh input = mesh;
-  const double epsilon = 0.001 * mesh.bounding_box_diagonal();
+  const double epsilon = relative * mesh.bounding_box_diagonal();
   MetricOptions metric_options;
   metric_options.hausdorff = 0.5 * epsilon;
   RemeshReport report;
@@ -200,7 +205,14 @@ TEST(Remesh, RealFemurGeometricMeshBecomesAUnitMesh) {
   EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
   expect_promises_kept(input, mesh, epsilon);
+  VolumeReport volume_report;
+  // Throws (SurfaceRejectedError) if the pre-flight finds a crossing, open or degenerate triangle.
+  const TetMesh volume = tetrahedralize_surface(mesh, {.preflight = true, .repair_slivers = false}, &volume_report);
+  EXPECT_GT(volume.tetrahedra.size(), 0u);
+  EXPECT_EQ(volume.validate(), "");
 }
+
+INSTANTIATE_TEST_SUITE_P(Tolerances, RealFemur, ::testing::Values(0.001, 0.005));
 
 }  // namespace
 }  // namespace anatomesh

@@ -41,21 +41,25 @@ using remeshing::kFeatureEdgeTags;
 
 constexpr double kLongEdge = 1.4142135623730951;   // √2: split above
 constexpr double kShortEdge = 0.7071067811865476;  // 1/√2: collapse below
+// A collapse may not make an edge longer than this: above √2 the split pass cuts it again, so a
+// little slack lets collapses through where √2 exactly refused most of them (measured: 97.1% ->
+// 98.5% unit edges on the femur at 0.1%), and the splits it invites stay few.
+constexpr double kCollapseLongEdge = 1.6;
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
 // after it repair them, so it refuses only what is nearly flat.
 constexpr double kSplitQualityFloor = 0.02;
 // A split puts a point of the support on the edge: its triangles follow the surface better than
 // the ones they replace, even where a coarse input leaves the cone θ; it refuses only folds.
 const double kSplitCone = std::cos(75.0 * 3.14159265358979323846 / 180.0);
-constexpr std::uint32_t kPending = 0xFFFFFFFEu;
+constexpr std::uint32_t kPending = 0xFFFFFFFEu;  // the vertex or triangle a split is about to add
 // Points are checked on a grid over each new triangle; between them a flat triangle over a
 // piecewise-flat input can be a little farther, so the checks keep a small margin, and vertices
 // where the support bulges off the input are pulled closer to it.
 constexpr double kCheckMargin = 0.9;
 constexpr double kVertexPull = 0.5;
-// The input's samples are sparser than the grid on new triangles (measured 1.03ε on the femur at
-// 0.9), hence the larger margin.
-constexpr double kInputMargin = 0.8;  // the vertex or triangle a split is about to add
+// The input's samples (vertices, a grid inside each triangle, edges at a step of at most ε) are
+// checked with the same margin as the new triangles' grid.
+constexpr double kInputMargin = 0.9;
 constexpr std::uint8_t kFixedVertexTags = kVertexCorner | kVertexRequired | kVertexNonManifold;
 constexpr std::uint8_t kLineVertexTags = kVertexRidge | kVertexBoundary;
 
@@ -443,7 +447,9 @@ class Remesher {
       const auto v = mesh_.triangle(TriangleId(t));
       const Vector3 p[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
       // A barycentric grid of step about ε along the longest edge (2 to 8 divisions): its interior
-      // points, and the points of each edge once (from the triangle with the smaller corner).
+      // points. Edges are sampled apart, at a step of at most ε (up to 64 divisions), each once
+      // (from the triangle with the smaller corner): along a crease between large flat triangles
+      // the smooth result cuts the corner, and the distance back to it peaks there.
       const double longest = std::sqrt(std::max({squared_norm(p[1] - p[0]), squared_norm(p[2] - p[1]), squared_norm(p[0] - p[2])}));
       const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
       bool owns_edge[3];
@@ -456,11 +462,16 @@ class Remesher {
         for (int j = 0; i + j <= n; ++j) {
           const int l = n - i - j;
           if (i == n || j == n || l == n) continue;  // vertices: attached above
-          // On the edge opposite slot e when that slot's weight is 0.
-          const int edge = i == 0 ? 0 : (j == 0 ? 1 : (l == 0 ? 2 : -1));
-          if (edge >= 0 && !owns_edge[edge]) continue;
+          if (i == 0 || j == 0 || l == 0) continue;  // on an edge: below
           attach((static_cast<double>(i) * p[0] + static_cast<double>(j) * p[1] + static_cast<double>(l) * p[2]) / static_cast<double>(n), t);
         }
+      }
+      for (int e = 0; e < 3; ++e) {
+        if (!owns_edge[e]) continue;
+        const Vector3& from = p[(e + 1) % 3];
+        const Vector3& to = p[(e + 2) % 3];
+        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 2, 64);
+        for (int k = 1; k < divisions; ++k) attach(from + (static_cast<double>(k) / divisions) * (to - from), t);
       }
     }
   }
@@ -718,7 +729,7 @@ bool Remesher<Kind>::try_collapse(Corner c) {
   // No new edge may be long: the split pass would cut it again (MMG's guard against cycling).
   for (const Candidate& k : changed_) {
     for (int i = 0; i < 3; ++i) {
-      if (k.vertices[i] == b.index() && length(b, VertexId(k.vertices[(i + 1) % 3])) > kLongEdge) {
+      if (k.vertices[i] == b.index() && length(b, VertexId(k.vertices[(i + 1) % 3])) > kCollapseLongEdge) {
         refuse(RemeshRefusal::kQuality);
         return false;
       }

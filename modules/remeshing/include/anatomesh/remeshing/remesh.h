@@ -26,9 +26,12 @@ struct RemeshOptions {
   // fraction of the input's bounding-box diagonal (0.001 = 0.1%).
   std::optional<double> hausdorff;
   std::optional<double> hausdorff_relative;
-  // θ of the normal cone: every new triangle's normal within θ of the support's normal at its
-  // centre and at each of its smooth vertices; degrees, (0, 90].
-  double normal_angle_deg = 30.0;
+  // θ of the normal cone: every new triangle's normal within θ of the support's normal at each of
+  // its smooth vertices (at its centre when it has none), or no farther than the triangles it
+  // replaces; degrees, (0, 90]. 45, not the simplifier's 30: a unit mesh of a tight curvature
+  // (radius ρ, size √(8ρε)) has triangles about √(2ε/ρ) rad off their vertex normals, and 30° refused
+  // the collapses that sizes need (femur at 0.5%: 92% unit edges at 30°, 98% at 45°).
+  double normal_angle_deg = 45.0;
   // Feature detection on the input (degrees, (0, 180)); see FeatureOptions.
   double ridge_angle_deg = 45.0;
   // Rounds of split → collapse → flip → relocate; the driver stops earlier when a round changes
