@@ -413,7 +413,9 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
     const double after = areas_after.count(label) ? areas_after.at(label) : 0.0;
     const double change = area > 0.0 ? after / area - 1.0 : 0.0;
     label_areas.push_back({{"label", label}, {"input_mm2", area}, {"output_mm2", after}, {"change", change}});
-    if (std::abs(change) > 0.01) {
+    // 1% of the area, or ε² for a label so small (under 100 ε²) that moving its outline by the
+    // allowed ε alone changes it by more (the frog's label 29: 1.9 mm² at ε = 0.67 mm).
+    if (std::abs(after - area) > std::max(0.01 * area, epsilon * epsilon)) {
       broken += " label " + std::to_string(label) + " area changed by " + std::to_string(100.0 * change) + "%;";
     }
   }

@@ -41,13 +41,16 @@ using remeshing::kFeatureEdgeTags;
 
 constexpr double kLongEdge = 1.4142135623730951;   // √2: split above
 constexpr double kShortEdge = 0.7071067811865476;  // 1/√2: collapse below
-// A collapse may not make an edge longer than this: above √2 the split pass cuts it again, so a
-// little slack lets collapses through where √2 exactly refused most of them (measured: 97.1% ->
-// 98.5% unit edges on the femur at 0.1%), and the splits it invites stay few.
+// A collapse may not make an edge longer than this in the first rounds: above √2 the split pass
+// cuts it again, but a little slack lets collapses through where √2 exactly refused most of them
+// (measured: 97.1% -> 98.5% unit edges on the femur at 0.1%).
 constexpr double kCollapseLongEdge = 1.6;
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
 // after it repair them, so it refuses only what is nearly flat.
 constexpr double kSplitQualityFloor = 0.02;
+// A move must raise the worst quality of its ball by this factor: smaller gains cost a full check
+// each and change little (Nefertiti: 22k moves at 1.001, most of the remesher's time).
+constexpr double kRelocationGain = 1.01;
 // A split puts a point of the support on the edge: its triangles follow the surface better than
 // the ones they replace, even where a coarse input leaves the cone θ; it refuses only folds.
 const double kSplitCone = std::cos(75.0 * 3.14159265358979323846 / 180.0);
@@ -134,6 +137,8 @@ class Remesher {
     hint_.resize(vertex_slots);
     curve_.resize(vertex_slots);
     normal_.resize(vertex_slots);
+    touched_.assign(vertex_slots, 1);
+    attempted_.assign(vertex_slots, 0);
     for (std::uint32_t v = 0; v < vertex_slots; ++v) {
       if (!mesh_.is_vertex_alive(VertexId(v))) continue;
       metric_[v] = Kind::from_tensor(metric[v]);
@@ -174,6 +179,8 @@ class Remesher {
   }
 
   std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0;
+  // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled).
+  double collapse_long_edge = kCollapseLongEdge;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusals{};
   // Split, collapse, flip, relocation: which operation refused, for the debug log.
   std::array<std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)>, 4> refusals_by_operation{};
@@ -515,6 +522,11 @@ class Remesher {
   void commit_samples(const std::vector<std::uint32_t>& old_triangles, const std::vector<Candidate>& changed,
                       const std::vector<std::uint32_t>& others) {
     if (sample_head_.size() < mesh_.triangle_slot_count()) sample_head_.resize(mesh_.triangle_slot_count(), kNone);
+    // Every operation commits through here: its triangles' vertices are the ones whose
+    // neighbourhood changed, so the later passes look at them again.
+    for (const Candidate& k : changed) {
+      for (std::uint32_t v : k.vertices) touched_[v] = clock_;
+    }
     for (std::uint32_t t : old_triangles) sample_head_[t] = kNone;
     for (std::size_t i = 0; i < samples_.size(); ++i) {
       const std::uint32_t target = targets_[i];
@@ -578,6 +590,8 @@ class Remesher {
     hint_.resize(slots);
     curve_.resize(slots);
     normal_.resize(slots);
+    touched_.resize(slots, clock_);
+    attempted_.resize(slots, 0);
   }
 
   bool try_split(Corner c, double quality_floor = kSplitQualityFloor);
@@ -615,9 +629,18 @@ class Remesher {
     std::uint32_t a, b;
   };
   std::vector<EdgeEntry> edges_;
+  // The active set (MMG's "base" marks): each pass bumps the clock; a commit stamps the vertices of
+  // its triangles; a vertex or edge whose neighbourhood is unchanged since its last refused attempt
+  // is not tried again — the result would be the same.
+  std::uint32_t clock_ = 1;
+  std::vector<std::uint32_t> touched_, attempted_;
+  std::uint32_t last_flip_pass_ = 0, last_collapse_pass_ = 0;
 
  public:
-  void start_pass() { build_grid(); }
+  void start_pass() {
+    ++clock_;
+    build_grid();
+  }
 };
 
 template <class Kind>
@@ -729,7 +752,7 @@ bool Remesher<Kind>::try_collapse(Corner c) {
   // No new edge may be long: the split pass would cut it again (MMG's guard against cycling).
   for (const Candidate& k : changed_) {
     for (int i = 0; i < 3; ++i) {
-      if (k.vertices[i] == b.index() && length(b, VertexId(k.vertices[(i + 1) % 3])) > kCollapseLongEdge) {
+      if (k.vertices[i] == b.index() && length(b, VertexId(k.vertices[(i + 1) % 3])) > collapse_long_edge) {
         refuse(RemeshRefusal::kQuality);
         return false;
       }
@@ -826,7 +849,7 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
       target = p + fraction * step;
       double tangent_min_quality = 1.0;
       for (std::uint32_t t : ball_) tangent_min_quality = std::min(tangent_min_quality, quality_of(candidate_of(TriangleId(t), v, target)));
-      if (tangent_min_quality > 1.001 * old_min_quality) {
+      if (tangent_min_quality > kRelocationGain * old_min_quality) {
         gains = true;
         break;
       }
@@ -855,7 +878,7 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
     hint_[v.index()] = saved_hint;
     return false;
   };
-  if (!(new_min_quality > 1.001 * old_min_quality)) return restore();
+  if (!(new_min_quality > kRelocationGain * old_min_quality)) return restore();
   if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cone)) return restore();
   others_.clear();
   if (!check_input(ball_, changed_, others_) || !check_crossings(changed_, ball_)) return restore();
@@ -916,7 +939,7 @@ bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
     hint_[v.index()] = saved_hint;
     return false;
   };
-  if (!(new_min_quality > 1.001 * old_min_quality)) return restore();
+  if (!(new_min_quality > kRelocationGain * old_min_quality)) return restore();
   if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cone)) return restore();
   others_.clear();
   if (!check_input(ball_, changed_, others_) || !check_crossings(changed_, ball_)) return restore();
@@ -956,6 +979,8 @@ std::size_t Remesher<Kind>::split_pass() {
 template <class Kind>
 std::size_t Remesher<Kind>::collapse_pass() {
   start_pass();
+  const std::uint32_t previous_pass = last_collapse_pass_;
+  last_collapse_pass_ = clock_;
   edges_.clear();
   for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
     const Corner corner(c);
@@ -963,6 +988,7 @@ std::size_t Remesher<Kind>::collapse_pass() {
     const Corner o = mesh_.opposite(corner);
     if (o.valid() && o.index() < c) continue;
     const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
+    if (std::max(touched_[a.index()], touched_[b.index()]) < previous_pass) continue;  // refused before, nothing changed
     const double l = length(a, b);
     if (l < kShortEdge) edges_.push_back({l, a.index(), b.index()});
   }
@@ -987,12 +1013,18 @@ std::size_t Remesher<Kind>::collapse_pass() {
 template <class Kind>
 std::size_t Remesher<Kind>::flip_pass(double required_gain) {
   start_pass();
+  const std::uint32_t previous_pass = last_flip_pass_;
+  last_flip_pass_ = clock_;
   std::size_t done = 0;
   for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
     const Corner corner(c);
     if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
     const Corner o = mesh_.opposite(corner);
     if (!o.valid() || o.index() < c) continue;
+    if (std::max({touched_[mesh_.vertex(corner).index()], touched_[mesh_.vertex(o).index()], touched_[mesh_.vertex(M::next(corner)).index()],
+                  touched_[mesh_.vertex(M::prev(corner)).index()]}) < previous_pass) {
+      continue;
+    }
     if (try_flip(corner, required_gain)) ++done;
   }
   return done;
@@ -1003,7 +1035,8 @@ std::size_t Remesher<Kind>::relocation_pass() {
   start_pass();
   std::size_t done = 0;
   for (std::uint32_t v = 0; v < mesh_.vertex_slot_count(); ++v) {
-    if (!mesh_.is_vertex_alive(VertexId(v))) continue;
+    if (!mesh_.is_vertex_alive(VertexId(v)) || touched_[v] < attempted_[v]) continue;
+    attempted_[v] = clock_;
     if (mesh_.vertex_tags(VertexId(v)) & kLineVertexTags ? try_relocate_on_line(VertexId(v)) : try_relocate(VertexId(v))) ++done;
   }
   return done;
@@ -1053,13 +1086,28 @@ std::size_t Remesher<Kind>::repair_pass() {
 template <class Kind>
 MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>& metric, const GeometricSupport& support,
                          const RemeshOptions& options, double epsilon, RemeshReport& report, const Logger& logger) {
+  const Stopwatch setup_watch;
   Remesher<Kind> remesher(mesh, metric, support, options, epsilon);
+  const double setup_seconds = setup_watch.seconds();
+  std::array<double, 4> pass_seconds{};
   int iteration = 0;
   for (; iteration < options.iterations; ++iteration) {
+    // Collapses that make edges between √2 and 1.6 let the sizes settle in the first rounds; later
+    // they only feed the split pass, edge for edge (measured: ~350 splits and 350 collapses per
+    // round on Nefertiti), so the guard tightens to √2.
+    if (iteration == 3) remesher.collapse_long_edge = kLongEdge;
+    Stopwatch watch;
     const std::size_t splits = remesher.split_pass();
+    pass_seconds[0] += watch.seconds();
+    watch = Stopwatch();
     const std::size_t collapses = remesher.collapse_pass();
+    pass_seconds[1] += watch.seconds();
+    watch = Stopwatch();
     const std::size_t flips = remesher.flip_pass(1.02);
+    pass_seconds[2] += watch.seconds();
+    watch = Stopwatch();
     const std::size_t relocations = remesher.relocation_pass();
+    pass_seconds[3] += watch.seconds();
     logger.debug("remesh: iteration " + std::to_string(iteration + 1) + ": " + std::to_string(splits) + " splits, " +
                  std::to_string(collapses) + " collapses, " + std::to_string(flips) + " flips, " + std::to_string(relocations) +
                  " relocations, " + std::to_string(mesh.triangle_count()) + " triangles");
@@ -1073,6 +1121,9 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   }
   remesher.relocation_pass();
   static constexpr const char* kOperationNames[4] = {"split", "collapse", "flip", "relocation"};
+  logger.debug("remesh: setup " + std::to_string(setup_seconds) + " s, passes: split " + std::to_string(pass_seconds[0]) + " s, collapse " +
+               std::to_string(pass_seconds[1]) + " s, flip " + std::to_string(pass_seconds[2]) + " s, relocation " +
+               std::to_string(pass_seconds[3]) + " s");
   for (int operation = 0; operation < 4; ++operation) {
     std::string line = std::string("remesh: ") + kOperationNames[operation] + " refusals:";
     for (std::size_t r = 0; r < remesher.refusals.size(); ++r) {

@@ -98,7 +98,7 @@ MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig&
 // the (compacted) surface for the remesh keys, sized for ε/2, intersected with remesh.metric_file
 // when given, then the unit-mesh remesher; `surface` becomes the computational mesh and the field
 // returned is its metric, vertex by vertex. Its promises are measured apart from the remesher (two-
-// sided Hausdorff, topology, self-intersections, per-label area within 1%), reported in stage_json,
+// sided Hausdorff, topology, self-intersections, per-label area within 1%, or ε² for labels under 100 ε²), reported in stage_json,
 // and a broken one throws StageFailure.
 MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger);
 // The triangles `error` names, written to `path` (.vtp) for the user to inspect.
