@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   const double relative = std::atof(argv[1]);
   const bool anisotropic = std::getenv("ANISOTROPIC") && std::string(std::getenv("ANISOTROPIC")) == "1";
   const bool geometric = !(std::getenv("GEOMETRIC") && std::string(std::getenv("GEOMETRIC")) == "0");
-  std::printf("| surface | np | ne | epsilon (mm) | np out | ne out | Q mean | Q min | l_M mean | unit edges | gradation | metric+remesh (s) | "
+  std::printf("| surface | np | ne | epsilon (mm) | np out | ne out | Q mean | Q min | l_M mean | unit edges | gradation (max) | metric+remesh (s) | "
               "Hausdorff (mm) | crossings | label area change | refusals (top) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 2; i < argc; ++i) {
     try {
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
       const UnitMeshReport& unit = report.output_unit_mesh;
       std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.3f | %.3f | %.3f | %.1f%% | %.2f | %.2f | %.4g (%.2f eps) | %zu (input %zu) | %.3f%% | %s %zu |%s\n", argv[i], np, ne,
                   report.hausdorff_mm, report.output_vertex_count, report.output_triangle_count, unit.mean_quality, unit.min_quality,
-                  unit.mean_edge_length, 100.0 * unit.fraction_unit_edges, metric_options.gradation, seconds, distance.max_mm,
+                  unit.mean_edge_length, 100.0 * unit.fraction_unit_edges, unit.max_gradation, seconds, distance.max_mm,
                   distance.max_mm / report.hausdorff_mm, crossings.intersecting_pair_count, input_crossings, 100.0 * worst_area_change,
                   std::string(remesh_refusal_name(static_cast<RemeshRefusal>(top))).c_str(), report.refusal_counts[top],
                   (check.euler_characteristic != input_check.euler_characteristic || !check.manifold) ? " TOPOLOGY CHANGED" : "");

@@ -488,11 +488,12 @@ int main(int argc, char** argv) {
       write_report_file(remesh_report, report);
       const auto& r = report["remeshing"];
       const auto& out = r["output_in_metric"];
-      std::cout << "| np | ne | np out | ne out | Q mean | Q min | l_M mean | edges in [1/sqrt2, sqrt2] | gradation | measured Hausdorff (mm) | "
+      std::cout << "| np | ne | np out | ne out | Q mean | Q min | l_M mean | edges in [1/sqrt2, sqrt2] | gradation (max, mean) | measured Hausdorff (mm) | "
                    "epsilon (mm) | time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n| "
                 << r["input_vertices"] << " | " << r["input_triangles"] << " | " << r["output_vertices"] << " | " << r["output_triangles"]
                 << " | " << out["mean_quality"] << " | " << out["min_quality"] << " | " << out["mean_edge_length"] << " | "
-                << 100.0 * out["fraction_unit_edges"].get<double>() << "% | " << r["gradation"] << " | " << report["hausdorff"]["max_mm"]
+                << 100.0 * out["fraction_unit_edges"].get<double>() << "% | " << out["max_gradation"] << ", " << out["mean_gradation"] << " | "
+                << report["hausdorff"]["max_mm"]
                 << " | " << r["hausdorff_mm"] << " | " << r["seconds"] << " |\n";
       std::cout << "edge lengths in the metric:";
       for (const auto& bin : out["edge_length_histogram"]) {

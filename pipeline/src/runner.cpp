@@ -312,6 +312,8 @@ nlohmann::json to_json(const UnitMeshReport& r) {
           {"fraction_unit_edges", r.fraction_unit_edges},
           {"mean_quality", r.mean_quality},
           {"min_quality", r.min_quality},
+          {"max_gradation", r.max_gradation},
+          {"mean_gradation", r.mean_gradation},
           {"edge_length_histogram", lengths},
           {"quality_histogram", r.quality_histogram}};
 }

@@ -173,6 +173,12 @@ TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
   EXPECT_NEAR(unit.mean_quality, 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(unit.fraction_unit_edges, 1.0);
   EXPECT_EQ(unit.length_histogram[4], 3u);  // [0.9, 1.3)
+  EXPECT_NEAR(unit.max_gradation, 1.0, 1e-12);  // one size everywhere
+  // Sizes 1, 2, 4 at the corners of this triangle of 2 mm edges: the largest gradation is on the
+  // edge from size 1 to size 4, of metric length 2·ln 4 / 3 = 0.924: 4^(1/0.924) = 4.48.
+  MetricField graded{{SymmetricMatrix3::isotropic(1.0), SymmetricMatrix3::isotropic(2.0), SymmetricMatrix3::isotropic(4.0)}, false};
+  unit = measure_unit_mesh(triangle, graded);
+  EXPECT_NEAR(unit.max_gradation, std::pow(4.0, 3.0 / (2.0 * std::log(4.0))), 1e-3);  // quadrature: ~4e-5
   unit = measure_unit_mesh(triangle, uniform_metric(triangle, 0.5));
   EXPECT_NEAR(unit.mean_edge_length, 4.0, 1e-12);
   EXPECT_DOUBLE_EQ(unit.fraction_unit_edges, 0.0);

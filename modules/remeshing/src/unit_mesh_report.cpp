@@ -2,6 +2,7 @@
 // quadrature of the interpolated metric (the remesher uses the closed form), so a mistake in one
 // does not hide in the other.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -19,7 +20,7 @@ UnitMeshReport measure_unit_mesh(const SurfaceMesh& mesh, const MetricField& met
   UnitMeshReport report;
   report.min_edge_length = std::numeric_limits<double>::infinity();
   report.min_quality = std::numeric_limits<double>::infinity();
-  double length_sum = 0.0, quality_sum = 0.0;
+  double length_sum = 0.0, quality_sum = 0.0, gradation_sum = 0.0;
   std::size_t unit_edges = 0;
   for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
     if (!mesh.is_triangle_alive(TriangleId(t))) continue;
@@ -38,6 +39,13 @@ UnitMeshReport measure_unit_mesh(const SurfaceMesh& mesh, const MetricField& met
       if (across.valid() && across.index() < c.index()) continue;
       const int j = (i + 1) % 3;
       const double l = edge_length_quadrature(p[i], p[j], *m[i], *m[j]);
+      const Vector3 direction = normalized(p[j] - p[i]);
+      if (l > 0.0 && direction != Vector3{}) {
+        const double size_i = directional_size(*m[i], direction), size_j = directional_size(*m[j], direction);
+        const double gradation = std::pow(std::max(size_i / size_j, size_j / size_i), 1.0 / l);
+        report.max_gradation = std::max(report.max_gradation, gradation);
+        gradation_sum += gradation;
+      }
       ++report.edge_count;
       length_sum += l;
       report.min_edge_length = std::min(report.min_edge_length, l);
@@ -55,6 +63,7 @@ UnitMeshReport measure_unit_mesh(const SurfaceMesh& mesh, const MetricField& met
   report.mean_edge_length = length_sum / static_cast<double>(report.edge_count);
   report.mean_quality = quality_sum / static_cast<double>(report.triangle_count);
   report.fraction_unit_edges = static_cast<double>(unit_edges) / static_cast<double>(report.edge_count);
+  report.mean_gradation = gradation_sum / static_cast<double>(report.edge_count);
   return report;
 }
 

@@ -68,6 +68,10 @@ struct UnitMeshReport {
   double fraction_unit_edges = 0.0;     // share of edges with length in [1/√2, √2]
   double mean_quality = 0.0;            // Q_H(M), averaged over the triangles
   double min_quality = 0.0;
+  // Measured size gradation along the edges: c(AB) = max(h_A/h_B, h_B/h_A)^(1/l_M(AB)) with the
+  // sizes of the end metrics along AB (METHOD.md §3); the largest and the mean over the edges.
+  double max_gradation = 0.0;
+  double mean_gradation = 0.0;
   // MMG's bins of edge lengths: [0, 0.3), [0.3, 0.6), [0.6, 1/√2), [1/√2, 0.9), [0.9, 1.3),
   // [1.3, √2), [√2, 2), [2, 5), [5, ∞).
   static constexpr std::array<double, 8> kLengthBinEdges = {0.3, 0.6, 0.70710678118654752, 0.9, 1.3, 1.41421356237309505, 2.0, 5.0};
