@@ -173,6 +173,10 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input, intersected "
        "with the geometric metric (MMG's -sol). Relative to the config file.", ""},
+      {"remesh", "line_tolerance", ValueType::kReal, "", 0.25, 0.01, 1.0, {},
+       "Tolerance of the feature lines (ridges, open boundaries, label interfaces and cap rims) as a fraction of "
+       "epsilon: each line vertex's size also comes from the line's own curvature at this tighter tolerance, so that "
+       "small labels and caps keep their areas (a cap of radius r loses about (4/3) s / r of its area to a chord sagitta s).", ""},
       {"remesh", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
        "Gradation beta (MMG's hgrad): sizes grow by at most a factor beta per unit length in the metric.", ""},
       {"remesh", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
@@ -211,7 +215,8 @@ const std::vector<KeyDescriptor>& table() {
        "After TetGen, move interior points of tetrahedra still below min_dihedral_deg (the surface never moves).", ""},
       {"volume", "cap_open_ends", ValueType::kBool, "", false, 0, 0, {},
        "Close every open boundary loop (vessel ends) with a flat cap of its own face id, numbered from the largest "
-       "face id + 1 by decreasing perimeter, before meshing.", ""},
+       "face id + 1 by decreasing perimeter, before meshing. With a remesh stage in the case the caps are made before "
+       "it, so they are remeshed with the wall.", ""},
       {"volume", "face_names", ValueType::kStringList, "", {}, 0, 0, {},
        "Names of boundary face ids as ID=NAME (e.g. [\"1=wall\", \"2=inlet\", \"3=outlet_1\"]): Gmsh physical "
        "names and OpenFOAM patches (type wall when the name contains 'wall'). Unnamed ids are face_<id>.", "face_name"},

@@ -350,6 +350,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   if (config.has_value("remesh.h_max")) metric.h_max = config.get_real("remesh.h_max");
   if (config.has_value("remesh.h_size")) metric.h_size = config.get_real("remesh.h_size");
   metric.gradation = config.get_real("remesh.gradation");
+  metric.line_hausdorff = config.get_real("remesh.line_tolerance") * epsilon;
   metric.anisotropic = config.get_bool("remesh.anisotropic");
   metric.ridge_angle_deg = options.ridge_angle_deg;
   if (config.has_value("remesh.metric_file")) {
@@ -372,6 +373,8 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                              {"output_triangles", report.output_triangle_count},
                              {"hausdorff_mm", report.hausdorff_mm},
                              {"metric_hausdorff_mm", metric_report.hausdorff_mm},
+                             {"line_hausdorff_mm", metric.line_hausdorff},
+                             {"line_sized_vertices", metric_report.line_sized_vertex_count},
                              {"h_min_mm", metric_report.h_min_mm},
                              {"h_max_mm", metric_report.h_max_mm},
                              {"gradation", metric_report.gradation},
@@ -491,25 +494,27 @@ VolumeWriteOptions volume_write_options(const CaseConfig& config) {
   return options;
 }
 
-TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger,
-                         const VertexSolution* computed_metric) {
-  const std::size_t input_vertex_count = surface.vertex_count();
-  if (config.get_bool("volume.cap_open_ends")) {
-    std::int32_t largest_label = 0;
-    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
-      if (surface.is_triangle_alive(TriangleId(t))) largest_label = std::max(largest_label, surface.label(TriangleId(t)));
-    }
-    CapReport caps;
-    surface = cap_open_ends(surface, largest_label + 1, &caps);
-    nlohmann::json list = nlohmann::json::array();
-    for (const CapReport::Cap& cap : caps.caps) {
-      list.push_back({{"face_id", cap.face_id}, {"boundary_edges", cap.boundary_edge_count}, {"perimeter_mm", cap.perimeter_mm},
-                      {"area_mm2", cap.area_mm2}, {"triangles", cap.triangle_count},
-                      {"centre_mm", {cap.centre.x, cap.centre.y, cap.centre.z}}});
-    }
-    stage_json["caps"] = list;
-    logger.info("capped " + std::to_string(caps.caps.size()) + " open ends");
+nlohmann::json cap_surface_open_ends(SurfaceMesh& surface, const Logger& logger) {
+  std::int32_t largest_label = 0;
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (surface.is_triangle_alive(TriangleId(t))) largest_label = std::max(largest_label, surface.label(TriangleId(t)));
   }
+  CapReport caps;
+  surface = cap_open_ends(surface, largest_label + 1, &caps);
+  nlohmann::json list = nlohmann::json::array();
+  for (const CapReport::Cap& cap : caps.caps) {
+    list.push_back({{"face_id", cap.face_id}, {"boundary_edges", cap.boundary_edge_count}, {"perimeter_mm", cap.perimeter_mm},
+                    {"area_mm2", cap.area_mm2}, {"triangles", cap.triangle_count},
+                    {"centre_mm", {cap.centre.x, cap.centre.y, cap.centre.z}}});
+  }
+  logger.info("capped " + std::to_string(caps.caps.size()) + " open ends");
+  return list;
+}
+
+TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger,
+                         const VertexSolution* computed_metric, bool already_capped) {
+  const std::size_t input_vertex_count = surface.vertex_count();
+  if (config.get_bool("volume.cap_open_ends") && !already_capped) stage_json["caps"] = cap_surface_open_ends(surface, logger);
   VolumeOptions options = volume_options(config);
   if (config.has_value("volume.surface_metric")) {
     const std::filesystem::path path = resolve_path(config, config.get_string("volume.surface_metric"));
@@ -666,6 +671,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     std::optional<MetricField> computational;  // the remesh stage's metric at the computational mesh's vertices
     std::optional<SurfaceMesh> computational_surface;  // and that mesh (the volume stage may cap it)
     std::string metric_sizes_from = "metric stage";
+    bool surface_capped = false;  // volume.cap_open_ends already applied (before the remesh stage)
     // What counts as inside, decided once: without labels or threshold it scans every voxel.
     const ExtractionOptions inside =
         slice_inside ? *slice_inside : (have_image ? extraction_options(config, image) : ExtractionOptions{});
@@ -720,6 +726,12 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         metric_solution = to_solution(metric->field);
       } else if (stage == "remesh") {
         if (!have_surface) throw Error("stage 'remesh' needs a surface");
+        // Caps for the volume are made before the remesh, so that they are remeshed with the wall
+        // (their rims are feature lines) instead of entering TetGen as long thin fans.
+        if (config.get_bool("volume.cap_open_ends") && std::find(stages.begin(), stages.end(), "volume") != stages.end()) {
+          stage_json["caps"] = cap_surface_open_ends(surface, logger);
+          surface_capped = true;
+        }
         try {
           computational = run_remesh_stage(surface, config, stage_json, logger);
           computational_surface = surface;
@@ -734,7 +746,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       } else if (stage == "volume") {
         if (!have_surface) throw Error("stage 'volume' needs a surface");
         try {
-          volume = run_volume_stage(surface, config, stage_json, logger, metric_solution ? &*metric_solution : nullptr);
+          volume = run_volume_stage(surface, config, stage_json, logger, metric_solution ? &*metric_solution : nullptr, surface_capped);
           if (metric_solution && stage_json.value("size_source", "") == "metric stage") stage_json["size_source"] = metric_sizes_from;
         } catch (const SurfaceRejectedError& rejected) {
           // The one file a failed case leaves besides report.json: what the user must repair.

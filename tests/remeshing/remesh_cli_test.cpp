@@ -93,5 +93,47 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
   EXPECT_TRUE(saw_volume);
 }
 
+// Issue 6's CFD case through the whole chain, as configs/vessel_cfd.yaml runs it: the real left
+// atrium, open at five ends, capped, remeshed with its caps into a computational mesh, then graded
+// tetrahedra; every tetrahedron within the quality bounds and OpenFOAM's checkMesh satisfied.
+TEST(RemeshStage, CappedVesselBecomesACfdMeshWithinTheQualityBounds) {
+  const auto surface = testing::shared_data("surfaces/vampy_lasc2013_b003_left_atrium.vtp");
+  if (!std::filesystem::exists(surface)) GTEST_SKIP() << surface << " is not here";
+  testing::TemporaryDirectory folder;
+  std::string config = testing::read_text_file(std::filesystem::path(ANATOMESH_SOURCE_DIR) / "configs" / "vessel_cfd.yaml");
+  const std::string relative = "input: ../../shared/data/surfaces/vampy_lasc2013_b003_left_atrium.vtp";
+  ASSERT_NE(config.find(relative), std::string::npos);
+  config.replace(config.find(relative), relative.size(), "input: " + surface.string());
+  testing::write_text_file(folder / "case.yaml", config);
+  const CommandResult result = run_cli("run case.yaml", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto out = folder.path() / "anatomesh_output" / "left_atrium";
+  const auto report = nlohmann::json::parse(testing::read_text_file(out / "report.json"));
+  bool checked = false;
+  for (const auto& stage : report["stages"]) {
+    if (stage["stage"] == "remesh") {
+      EXPECT_EQ(stage["caps"].size(), 5u);
+      EXPECT_TRUE(stage["promises_kept"].get<bool>());
+      // Every face id (wall and the five caps) keeps its area within 0.5%.
+      for (const auto& label : stage["label_areas"]) EXPECT_LT(std::abs(label["change"].get<double>()), 0.005) << label.dump();
+    }
+    if (stage["stage"] != "volume") continue;
+    checked = true;
+    EXPECT_FALSE(stage.contains("caps"));  // capped once, before the remesh
+    EXPECT_GE(stage["volume"]["quality"]["min_dihedral_deg"].get<double>(), 10.0);
+    EXPECT_LE(stage["volume"]["quality"]["max_radius_edge_ratio"].get<double>(), 2.0);
+    EXPECT_EQ(stage["size_source"], "remesh stage");
+  }
+  EXPECT_TRUE(checked) << report.dump(2);
+  if (std::filesystem::exists("/usr/bin/checkMesh")) {
+    const CommandResult check = testing::run_in_directory(
+        "/usr/bin/env", "WM_PROJECT_DIR=/usr/share/openfoam /usr/bin/checkMesh -case " + (out / "openfoam").string(), folder.path());
+    EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
+    for (const char* patch : {"wall", "mitral_outlet", "vein_inlet_1", "vein_inlet_4"}) {
+      EXPECT_NE(check.output.find(patch), std::string::npos) << patch;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace anatomesh

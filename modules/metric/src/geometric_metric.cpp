@@ -204,6 +204,9 @@ MetricField compute_metric(SurfaceMesh& mesh, const MetricOptions& options, Metr
     throw Error("metric: h_min (" + number(options.h_min) + " mm) exceeds h_max (" + number(options.h_max) + " mm)");
   }
   if (!(options.gradation >= 1.0)) throw Error("metric: gradation must be at least 1, got " + number(options.gradation));
+  if (!(options.line_hausdorff >= 0.0) || !std::isfinite(options.line_hausdorff)) {
+    throw Error("metric: line_hausdorff must be a distance in mm (0: none), got " + number(options.line_hausdorff));
+  }
   if (!options.user_metric.empty() && options.user_metric.size() != mesh.vertex_slot_count()) {
     throw Error("metric: the user metric has " + std::to_string(options.user_metric.size()) + " values but the surface has " +
                 std::to_string(mesh.vertex_slot_count()) + " vertices");
@@ -249,6 +252,28 @@ MetricField compute_metric(SurfaceMesh& mesh, const MetricOptions& options, Metr
       if (!field.anisotropic) {
         // An isotropic field stays isotropic: the smallest size of the intersection.
         metric = SymmetricMatrix3::isotropic(size_range(metric)[0]);
+      }
+    }
+  }
+  if (options.line_hausdorff > 0.0) {
+    for (std::uint32_t i = 0; i < mesh.vertex_slot_count(); ++i) {
+      const VertexId v(i);
+      if (!mesh.is_vertex_alive(v) || !(mesh.vertex_tags(v) & kVertexRidge) || (mesh.vertex_tags(v) & kVertexCorner)) continue;
+      VertexId ends[3];
+      if (feature_line_neighbours(mesh, v, ends, 3) != 2) continue;
+      const Vector3 to_first = mesh.position(ends[0]) - mesh.position(v), to_second = mesh.position(ends[1]) - mesh.position(v);
+      const double first_length = norm(to_first), second_length = norm(to_second);
+      if (!(first_length > 0.0) || !(second_length > 0.0)) continue;
+      // Turning angle of the line at v: π minus the angle between its two edges.
+      const double cosine = std::clamp(dot(to_first, to_second) / (first_length * second_length), -1.0, 1.0);
+      const double turning = 3.14159265358979323846 - std::acos(cosine);
+      const double curvature = turning / (0.5 * (first_length + second_length));
+      const double size = geometric_size(curvature, options.line_hausdorff, report.h_min_mm, report.h_max_mm);
+      SymmetricMatrix3& metric = field.metrics[i];
+      if (size < size_range(metric)[0] * (1.0 - 1e-12) || field.anisotropic) {
+        const SymmetricMatrix3 reduced = intersect_metrics(metric, SymmetricMatrix3::isotropic(size));
+        if (!(reduced == metric)) ++report.line_sized_vertex_count;
+        metric = field.anisotropic ? reduced : SymmetricMatrix3::isotropic(size_range(reduced)[0]);
       }
     }
   }

@@ -84,7 +84,10 @@ nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& o
 // validity; the report goes to stage_json.  A surface the pre-flight check refuses throws
 // SurfaceRejectedError.
 TetMesh run_volume_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger,
-                         const VertexSolution* computed_metric = nullptr);
+                         const VertexSolution* computed_metric = nullptr, bool already_capped = false);
+// volume.cap_open_ends: a flat cap on every open boundary loop, each with its own face id (after the
+// largest label, by decreasing perimeter); returns the caps for the report.
+nlohmann::json cap_surface_open_ends(SurfaceMesh& surface, const Logger& logger);
 // The metric stage, as the runner and the `metric` subcommand both run it: the geometric metric
 // of a compact copy of `surface` (the .sol's vertex i is that copy's vertex i, so it is returned
 // with the field), with metric.size_file intersected; sizes, anisotropy and times go to stage_json.

@@ -75,6 +75,13 @@ struct MetricOptions {
   bool anisotropic = false;
   // Ridge detection before curvature (degrees, (0, 180)), so no estimate crosses a ridge.
   double ridge_angle_deg = 45.0;
+  // Tolerance for the feature lines themselves (ridges, boundaries, label interfaces), mm; 0: none.
+  // At each vertex inside a line the line's own curvature κ (turning angle over the mean length of
+  // its two line edges) gives the chord size geometric_size(κ, line_hausdorff), intersected in
+  // isotropically. The surface metric bounds chords on each side, but a line's chords also cut
+  // the labels or caps the line bounds: a cap of radius r loses about (4/3)·s/r of its area to a
+  // chord sagitta s, so keeping small labels' areas within 1% needs a tighter line tolerance.
+  double line_hausdorff = 0.0;
   // A user metric per vertex slot (empty: none), intersected with the geometric metric;
   // see user_metric_from_solution.
   std::vector<SymmetricMatrix3> user_metric;
@@ -91,6 +98,7 @@ struct MetricReport {
   std::size_t ridge_edge_count = 0;
   std::size_t multi_side_vertex_count = 0;   // ridge vertices with one estimate per side
   std::size_t fallback_estimate_count = 0;   // sides with too few points for the full jet
+  std::size_t line_sized_vertex_count = 0;   // line vertices whose size the line's curvature reduced
   // Measured on the final (graded) metric, from the eigenvalues of each vertex's tensor: the
   // smallest and largest size over all vertices (mm), the mean of each vertex's smallest size,
   // and the anisotropy ratio largest/smallest size of a vertex (1 for isotropic fields).
