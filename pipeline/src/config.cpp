@@ -302,6 +302,8 @@ Config demo_config(const std::filesystem::path& output_directory) {
   demo.set(*find_key("", "name"), std::string("bifurcation_aneurysm_demo"), true);
   demo.set(*find_key("phantom", "shape"), std::string("bifurcation_aneurysm"), true);
   demo.set(*find_key("", "output_directory"), output_directory.string(), true);
+  // The whole chain of the method: surface, smoothing, geometric mesh, computational mesh, tetrahedra.
+  demo.set(*find_key("", "stages"), std::vector<std::string>{"surface", "smooth", "simplify", "remesh", "volume"}, true);
   demo.set(*find_key("output", "surface_files"), std::vector<std::string>{"surface.vtp", "surface.stl"}, true);
   finalize_case(demo, "built-in demo");
   config.cases.push_back(std::move(demo));

@@ -135,5 +135,27 @@ TEST(RemeshStage, CappedVesselBecomesACfdMeshWithinTheQualityBounds) {
   }
 }
 
+// The README's first command runs the built-in demo: the whole chain of the method on the
+// bifurcation phantom, every stage's promise kept, every output written.
+TEST(BuiltInDemo, RunsTheWholeChainOnThePhantom) {
+  testing::TemporaryDirectory folder;
+  const CommandResult result = run_cli("run", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto out = folder.path() / "anatomesh_output" / "bifurcation_aneurysm_demo";
+  for (const char* file : {"surface.vtp", "surface.stl", "computational.mesh", "computational.sol", "volume.vtu", "volume.msh", "volume.mesh",
+                           "report.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+  const auto report = nlohmann::json::parse(testing::read_text_file(out / "report.json"));
+  std::vector<std::string> stages;
+  for (const auto& stage : report["stages"]) {
+    stages.push_back(stage["stage"].get<std::string>());
+    if (stage.contains("promises_kept")) {
+      EXPECT_TRUE(stage["promises_kept"].get<bool>()) << stage["stage"];
+    }
+  }
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "surface", "smooth", "simplify", "remesh", "volume"}));
+}
+
 }  // namespace
 }  // namespace anatomesh
