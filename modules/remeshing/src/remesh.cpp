@@ -248,8 +248,24 @@ class Remesher {
   // stopping at the first triangle within the bound; `start` receives the triangle it ended on
   // (the next nearby query's start).
   bool flat_within(const Vector3& p, TriangleId& start, double bound) const {
-    if (prepared_reference_[start.index()].within(p, bound)) return true;
     TriangleId r = start;
+    // A walk first, one triangle per step: across the edge of the most negative barycentric
+    // coordinate of p's projection, until a triangle within the bound (most queries end here, a
+    // few triangles away) or one whose prism holds p; the fan descent below settles the rest.
+    for (int step = 0; step < 64; ++step) {
+      const PreparedTriangle& triangle = prepared_reference_[r.index()];
+      if (triangle.within(p, bound)) {
+        start = r;
+        return true;
+      }
+      if (triangle.degenerate) break;
+      const std::array<double, 3> weights = triangle.barycentric(p);
+      const int slot = weights[0] <= weights[1] && weights[0] <= weights[2] ? 0 : (weights[1] <= weights[2] ? 1 : 2);
+      if (weights[slot] >= 0.0) break;
+      const Corner across = reference_.opposite(M::corner(r, slot));
+      if (!across.valid()) break;
+      r = M::triangle_of(across);
+    }
     double best = reference_triangle_distance_squared(p, r);
     for (int step = 0; step < 32; ++step) {
       TriangleId next = TriangleId::invalid();
@@ -477,7 +493,8 @@ class Remesher {
         if (!owns_edge[e]) continue;
         const Vector3& from = p[(e + 1) % 3];
         const Vector3& to = p[(e + 2) % 3];
-        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 2, 64);
+        // An edge shorter than ε needs no point between its ends (a dense input: vertices suffice).
+        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 1, 64);
         for (int k = 1; k < divisions; ++k) attach(from + (static_cast<double>(k) / divisions) * (to - from), t);
       }
     }

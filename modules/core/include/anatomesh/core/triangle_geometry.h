@@ -127,6 +127,16 @@ struct PreparedTriangle {
     return planar_part(w, height_squared) <= squared_bound;
   }
 
+  // Barycentric coordinates (of the corners a, b, c) of p's projection onto the triangle's plane;
+  // only for a non-degenerate triangle.
+  std::array<double, 3> barycentric(const Vector3& p) const {
+    const Vector3 w = p - a;
+    const double d20 = dot(w, ab), d21 = dot(w, ac);
+    const double v = (d11 * d20 - d01 * d21) * inverse_determinant;
+    const double t = (d00 * d21 - d01 * d20) * inverse_determinant;
+    return {1.0 - v - t, v, t};
+  }
+
  private:
   double planar_part(const Vector3& w, double height_squared) const {
     const double d20 = dot(w, ab), d21 = dot(w, ac);
