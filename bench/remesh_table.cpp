@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
       MetricOptions metric_options;
       const double metric_factor = std::getenv("METRIC_FACTOR") ? std::atof(std::getenv("METRIC_FACTOR")) : 1.0;
       metric_options.hausdorff_relative = relative * metric_factor;
+      // As the remesh stage does: feature lines at remesh.line_tolerance (0.25) x epsilon.
+      metric_options.line_hausdorff = 0.25 * relative * mesh.bounding_box_diagonal();
       metric_options.anisotropic = anisotropic;
       MetricReport metric_report;
       const MetricField metric = compute_metric(mesh, metric_options, &metric_report);

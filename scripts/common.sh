@@ -6,6 +6,8 @@ build_directory="${ANATOMESH_BUILD_DIR:-$repository_root/build}"
 bash "$repository_root/scripts/install_dependencies.sh"
 
 export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+# Paths relative to the clone, so that a second clone of the project reuses the cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$repository_root}"
 generator=()
 if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
 if [ ! -f "$build_directory/CMakeCache.txt" ]; then

@@ -707,7 +707,11 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
     changed_.push_back({kPending, {x1.index(), kPending, a.index()}, {mesh_.position(x1), position, mesh_.position(a)}});
     old_triangles_.push_back(t1.index());
   }
-  if (!check_shapes(changed_, quality_floor)) return false;
+  // Never worse than the triangles it cuts: a sliver bounded by feature lines (every edge a ridge,
+  // nothing to flip) only gets better by cutting its lines, and each half is no thinner than it.
+  double old_quality = quality_of(t0);
+  if (o.valid()) old_quality = std::min(old_quality, quality_of(M::triangle_of(o)));
+  if (!check_shapes(changed_, std::min(quality_floor, old_quality))) return false;
   if (!check_surface(changed_, kPending, nullptr, kSplitCone)) return false;
   others_.clear();
   if (!check_input(old_triangles_, changed_, others_)) return false;
