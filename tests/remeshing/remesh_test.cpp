@@ -105,6 +105,28 @@ TEST(Remesh, KeepsCornersAndRidgesOfACube) {
   expect_promises_kept(input, mesh, 0.01);
 }
 
+TEST(Remesh, KeepsTheBoundaryOfAnOpenSheet) {
+  SurfaceMesh mesh = testing::make_grid(20, 20, 0.5);  // 10 mm square of 0.5 mm cells, open
+  const SurfaceMesh input = mesh;
+  RemeshReport report;
+  remesh(mesh, uniform_metric(mesh, 1.5), {.hausdorff = 0.01}, &report);
+  EXPECT_GT(report.features.boundary_edge_count, 0u);
+  EXPECT_GT(report.collapse_count, 0u);
+  EXPECT_LT(mesh.triangle_count(), input.triangle_count() / 4);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.9);
+  // Still the same square: the area, every vertex in the plane, the four corners kept.
+  EXPECT_NEAR(check_surface(mesh).area_mm2, 100.0, 1e-9);
+  int corners = 0;
+  for (std::uint32_t v = 0; v < mesh.vertex_slot_count(); ++v) {
+    const Vector3& p = mesh.position(VertexId(v));
+    EXPECT_NEAR(p.z, 0.0, 1e-12);
+    corners += (std::abs(p.x) < 1e-12 || std::abs(p.x - 10.0) < 1e-12) && (std::abs(p.y) < 1e-12 || std::abs(p.y - 10.0) < 1e-12);
+  }
+  EXPECT_EQ(corners, 4);
+  EXPECT_EQ(check_surface(mesh).boundary_edge_count > 0, true);
+  expect_promises_kept(input, mesh, 0.01);
+}
+
 TEST(Remesh, CarriesLabelsAndKeepsTheirAreas) {
   SurfaceMesh mesh = testing::make_icosphere(4, 10.0);
   for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
