@@ -631,6 +631,7 @@ class Remesher {
   std::vector<CurveLocation> curve_;                 // feature vertices: place on the lines
   std::vector<Vector3> normal_;                      // smooth vertices: the support's normal; else zero
   std::optional<TriangleGrid> grid_;
+  double grid_triangle_count_ = 0.0;
   std::vector<Vector3> sample_position_;
   std::vector<std::uint32_t> sample_next_, sample_head_;
   // The new vertex of a split while it is checked.
@@ -656,7 +657,13 @@ class Remesher {
  public:
   void start_pass() {
     ++clock_;
-    build_grid();
+    // The hash is kept up to date by every commit; it is rebuilt only when the triangles' number
+    // (hence their size, for which its cells were chosen) changed by half since it was built.
+    const double count = mesh_.triangle_count();
+    if (!grid_ || count > 1.5 * grid_triangle_count_ || count < grid_triangle_count_ / 1.5) {
+      build_grid();
+      grid_triangle_count_ = count;
+    }
   }
 };
 
