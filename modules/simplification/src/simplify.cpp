@@ -261,6 +261,18 @@ void Simplifier::build_samples() {
 // Greedy descent over the input's adjacency from `t` toward the triangle nearest to p, stopping
 // as soon as the distance is at most `stop_squared`; returns the squared distance reached.
 double Simplifier::descend(const Vector3& p, std::uint32_t& t, double stop_squared) const {
+  // A walk first, one triangle per step, across the edge of the most negative barycentric
+  // coordinate of p's projection: most queries end a few triangles away within the bound, where the
+  // descent below would evaluate three neighbours per step.
+  for (int step = 0; step < 64; ++step) {
+    const PreparedTriangle& triangle = reference_.prepared[t];
+    if (triangle.within(p, stop_squared)) return triangle.squared_distance(p);
+    if (triangle.degenerate) break;
+    const std::array<double, 3> weights = triangle.barycentric(p);
+    const int slot = weights[0] <= weights[1] && weights[0] <= weights[2] ? 0 : (weights[1] <= weights[2] ? 1 : 2);
+    if (weights[slot] >= 0.0 || reference_.neighbours[t][slot] == kNone) break;
+    t = reference_.neighbours[t][slot];
+  }
   double d = reference_.squared_distance(p, t);
   for (int step = 0; step < 64 && d > stop_squared; ++step) {
     std::uint32_t best = t;
