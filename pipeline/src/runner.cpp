@@ -160,13 +160,24 @@ SmoothingOptions smoothing_options(const CaseConfig& config) {
   return options;
 }
 
+namespace {
+
+// A section's tolerance: its hausdorff key when given, otherwise its hausdorff_relative (which has
+// a default), never both (finalize_case refuses that).
+void read_tolerance(const CaseConfig& config, const std::string& section, std::optional<double>& hausdorff,
+                    std::optional<double>& hausdorff_relative) {
+  if (config.has_value(section + ".hausdorff")) {
+    hausdorff = config.get_real(section + ".hausdorff");
+  } else {
+    hausdorff_relative = config.get_real(section + ".hausdorff_relative");
+  }
+}
+
+}  // namespace
+
 SimplifyOptions simplify_options(const CaseConfig& config) {
   SimplifyOptions options;
-  if (config.has_value("simplify.hausdorff")) {
-    options.hausdorff = config.get_real("simplify.hausdorff");
-  } else {
-    options.hausdorff_relative = config.get_real("simplify.hausdorff_relative");
-  }
+  read_tolerance(config, "simplify", options.hausdorff, options.hausdorff_relative);
   options.normal_angle_deg = config.get_real("simplify.normal_angle_deg");
   options.ridge_angle_deg = config.get_real("simplify.ridge_angle_deg");
   options.min_quality = config.get_real("simplify.min_quality");
@@ -184,6 +195,33 @@ nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, 
   return json;
 }
 
+namespace {
+
+// The promises a surface stage (simplify, remesh) keeps, measured apart from it: the two-sided
+// distance within its bound (sampling finds the supremum only up to its spacing, so 2% slack is
+// allowed), the Euler characteristic and components of its input, manifold if the input was, no
+// crossing. Each broken one is a phrase of the returned text; empty when all hold.
+std::string broken_surface_promises(const HausdorffReport& distance, double bound_mm, const SurfaceCheckReport& input_checks,
+                                    const nlohmann::json& checks) {
+  std::string broken;
+  if (distance.max_mm > 1.02 * bound_mm) {
+    broken += " measured Hausdorff distance " + std::to_string(distance.max_mm) + " mm exceeds the bound " + std::to_string(bound_mm) + " mm;";
+  }
+  if (checks["euler_characteristic"].get<long>() != input_checks.euler_characteristic ||
+      checks["components"].get<std::size_t>() != input_checks.component_count) {
+    broken += " topology changed (Euler " + std::to_string(input_checks.euler_characteristic) + " -> " +
+              std::to_string(checks["euler_characteristic"].get<long>()) + ", components " +
+              std::to_string(input_checks.component_count) + " -> " + std::to_string(checks["components"].get<std::size_t>()) + ");";
+  }
+  if (input_checks.manifold && !checks["manifold"].get<bool>()) broken += " the result is not manifold;";
+  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
+    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
+  }
+  return broken;
+}
+
+}  // namespace
+
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger) {
   const SurfaceMesh input = surface;
   const SurfaceCheckReport input_checks = check_surface(input);
@@ -195,23 +233,7 @@ nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& o
   const HausdorffReport distance = measure_hausdorff(surface, input, {.tolerance_mm = report.hausdorff_mm});
   json["hausdorff"] = to_json(distance);
   json["hausdorff"]["bound_mm"] = report.hausdorff_mm;
-  std::string broken;
-  // Sampling finds the supremum only up to the sample spacing; 2% slack is allowed for it.
-  if (distance.max_mm > 1.02 * report.hausdorff_mm) {
-    broken += " measured Hausdorff distance " + std::to_string(distance.max_mm) + " mm exceeds the bound " +
-              std::to_string(report.hausdorff_mm) + " mm;";
-  }
-  const auto& checks = json["checks"];
-  if (checks["euler_characteristic"].get<long>() != input_checks.euler_characteristic ||
-      checks["components"].get<std::size_t>() != input_checks.component_count) {
-    broken += " topology changed (Euler " + std::to_string(input_checks.euler_characteristic) + " -> " +
-              std::to_string(checks["euler_characteristic"].get<long>()) + ", components " +
-              std::to_string(input_checks.component_count) + " -> " + std::to_string(checks["components"].get<std::size_t>()) + ");";
-  }
-  if (input_checks.manifold && !checks["manifold"].get<bool>()) broken += " the result is not manifold;";
-  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
-    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
-  }
+  std::string broken = broken_surface_promises(distance, report.hausdorff_mm, input_checks, json["checks"]);
   json["promises_kept"] = broken.empty();
   if (!broken.empty()) throw StageFailure("simplify: the geometric mesh breaks its promises:" + broken, json);
   return json;
@@ -333,11 +355,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   const SurfaceMesh input = surface;
   const SurfaceCheckReport input_checks = check_surface(input);
   RemeshOptions options;
-  if (config.has_value("remesh.hausdorff")) {
-    options.hausdorff = config.get_real("remesh.hausdorff");
-  } else {
-    options.hausdorff_relative = config.get_real("remesh.hausdorff_relative");
-  }
+  read_tolerance(config, "remesh", options.hausdorff, options.hausdorff_relative);
   options.ridge_angle_deg = config.get_real("remesh.ridge_angle_deg");
   options.normal_angle_deg = config.get_real("remesh.normal_angle_deg");
   options.min_quality = config.get_real("remesh.min_quality");
@@ -397,21 +415,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   const HausdorffReport distance = measure_hausdorff(surface, input, {.tolerance_mm = epsilon});
   stage_json["hausdorff"] = to_json(distance);
   stage_json["hausdorff"]["bound_mm"] = epsilon;
-  std::string broken;
-  if (distance.max_mm > 1.02 * epsilon) {
-    broken += " measured Hausdorff distance " + std::to_string(distance.max_mm) + " mm exceeds the bound " + std::to_string(epsilon) + " mm;";
-  }
-  const auto& checks = stage_json["checks"];
-  if (checks["euler_characteristic"].get<long>() != input_checks.euler_characteristic ||
-      checks["components"].get<std::size_t>() != input_checks.component_count) {
-    broken += " topology changed (Euler " + std::to_string(input_checks.euler_characteristic) + " -> " +
-              std::to_string(checks["euler_characteristic"].get<long>()) + ", components " +
-              std::to_string(input_checks.component_count) + " -> " + std::to_string(checks["components"].get<std::size_t>()) + ");";
-  }
-  if (input_checks.manifold && !checks["manifold"].get<bool>()) broken += " the result is not manifold;";
-  if (checks["self_intersecting_pairs"].get<std::size_t>() > 0) {
-    broken += " " + std::to_string(checks["self_intersecting_pairs"].get<std::size_t>()) + " self-intersecting triangle pairs;";
-  }
+  std::string broken = broken_surface_promises(distance, epsilon, input_checks, stage_json["checks"]);
   const auto areas_before = area_per_label(input), areas_after = area_per_label(surface);
   nlohmann::json label_areas = nlohmann::json::array();
   for (const auto& [label, area] : areas_before) {

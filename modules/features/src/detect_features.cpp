@@ -94,4 +94,16 @@ Vector3 feature_tangent(const SurfaceMesh& mesh, VertexId v) {
   return normalized(mesh.position(ends[1]) - mesh.position(ends[0]));
 }
 
+bool collapse_keeps_features(const SurfaceMesh& mesh, Corner c) {
+  const VertexId a = mesh.vertex(SurfaceMesh::next(c)), b = mesh.vertex(SurfaceMesh::prev(c));
+  const std::uint8_t a_tags = mesh.vertex_tags(a);
+  const std::uint8_t edge = mesh.edge_tags(c);
+  if ((a_tags & (kVertexCorner | kVertexRequired | kVertexNonManifold)) || (edge & kEdgeRequired)) return false;
+  // Boundary vertices are tagged kVertexRidge too (detect_features): one rule for every line.
+  if (a_tags & (kVertexRidge | kVertexBoundary)) {
+    return (edge & kFeatureEdgeTags) && (mesh.vertex_tags(b) & (kVertexRidge | kVertexBoundary | kVertexCorner));
+  }
+  return !(edge & kFeatureEdgeTags);
+}
+
 }  // namespace anatomesh

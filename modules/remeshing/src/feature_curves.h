@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "anatomesh/core/surface_mesh.h"
+#include "anatomesh/features/detect_features.h"
 
 namespace anatomesh::remeshing {
 
-constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabelInterface | kEdgeRequired;
 
 // A point on a feature line of the reference: a reference vertex (edge invalid), or the point at
 // parameter t in (0, 1) of a reference feature edge, named by its canonical corner (the smaller of

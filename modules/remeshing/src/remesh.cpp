@@ -24,6 +24,7 @@
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
+#include "anatomesh/core/tolerance.h"
 #include "anatomesh/core/topology.h"
 #include "anatomesh/core/triangle_geometry.h"
 #include "anatomesh/core/triangle_grid.h"
@@ -37,7 +38,6 @@ namespace {
 using M = SurfaceMesh;
 using remeshing::CurveLocation;
 using remeshing::FeatureCurves;
-using remeshing::kFeatureEdgeTags;
 
 constexpr double kLongEdge = 1.4142135623730951;   // √2: split above
 constexpr double kShortEdge = 0.7071067811865476;  // 1/√2: collapse below
@@ -554,30 +554,9 @@ class Remesher {
   }
 
   bool check_crossings(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded) {
-    for (std::size_t index = 0; index < changed.size(); ++index) {
-      const Candidate& k = changed[index];
-      for (std::size_t other = index + 1; other < changed.size(); ++other) {
-        const Candidate& m = changed[other];
-        if (overlap_beyond_contact(k.points, k.vertices, m.points.data(), m.vertices.data())) {
-          refuse(RemeshRefusal::kSelfIntersection);
-          return false;
-        }
-      }
-      const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
-      const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
-      bool crossing = false;
-      grid_->for_each_near(low, high, [&](std::uint32_t u) {
-        if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
-        const auto v = mesh_.triangle(TriangleId(u));
-        const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
-        crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
-      });
-      if (crossing) {
-        refuse(RemeshRefusal::kSelfIntersection);
-        return false;
-      }
-    }
-    return true;
+    if (!crosses_nearby(changed, *grid_, mesh_, excluded)) return true;
+    refuse(RemeshRefusal::kSelfIntersection);
+    return false;
   }
   void build_grid() {
     double total = 0.0;
@@ -616,6 +595,10 @@ class Remesher {
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v);
   bool try_relocate_on_line(VertexId v);
+  // The common end of both moves: v (whose ball is ball_) to moved_to with its new metric, normal
+  // and hint, under every check; on refusal v keeps what it had.
+  bool try_move(VertexId v, const Vector3& moved_to, const Value& metric, const Vector3& normal, std::uint32_t hint,
+                double old_min_quality, double cone);
 
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   static constexpr std::uint32_t kNoMovedVertex = 0xFFFFFFFDu;
@@ -749,19 +732,7 @@ template <class Kind>
 bool Remesher<Kind>::try_collapse(Corner c) {
   operation_ = 1;
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
-  const std::uint8_t a_tags = mesh_.vertex_tags(a);
-  const std::uint8_t edge = mesh_.edge_tags(c);
-  if ((a_tags & kFixedVertexTags) || (edge & kEdgeRequired)) {
-    refuse(RemeshRefusal::kFeature);
-    return false;
-  }
-  // A vertex on a feature line only slides along it onto a vertex of the same line.
-  if (a_tags & kLineVertexTags) {
-    if (!(edge & kFeatureEdgeTags) || !(mesh_.vertex_tags(b) & (kLineVertexTags | kVertexCorner))) {
-      refuse(RemeshRefusal::kFeature);
-      return false;
-    }
-  } else if (edge & kFeatureEdgeTags) {
+  if (!collapse_keeps_features(mesh_, c)) {
     refuse(RemeshRefusal::kFeature);
     return false;
   }
@@ -888,12 +859,19 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
   const Vector3 moved_to = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
   if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
   const double cone = cone_of(ball_);  // before v takes its new normal
+  return try_move(v, moved_to, metric_at(closest.on_support), closest.on_support.normal, closest.on_support.triangle.index(),
+                  old_min_quality, cone);
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_move(VertexId v, const Vector3& moved_to, const Value& metric, const Vector3& normal, std::uint32_t hint,
+                              double old_min_quality, double cone) {
   const Value saved_metric = metric_[v.index()];
   const Vector3 saved_normal = normal_[v.index()];
   const std::uint32_t saved_hint = hint_[v.index()];
-  metric_[v.index()] = metric_at(closest.on_support);
-  normal_[v.index()] = closest.on_support.normal;
-  hint_[v.index()] = closest.on_support.triangle.index();
+  metric_[v.index()] = metric;
+  normal_[v.index()] = normal;
+  hint_[v.index()] = hint;
   changed_.clear();
   double new_min_quality = 1.0;
   for (std::uint32_t t : ball_) {
@@ -917,8 +895,6 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
   return true;
 }
 
-// A vertex of a feature line moves along it: to the middle of the line between its two
-// neighbours on the line, on the reference's edge curves (its metric taken there).
 template <class Kind>
 bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
   operation_ = 3;
@@ -952,30 +928,9 @@ bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
   double old_min_quality = 1.0;
   for (std::uint32_t t : ball_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(t)));
   const double cone = cone_of(ball_);
-  const Value saved_metric = metric_[v.index()];
-  const std::uint32_t saved_hint = hint_[v.index()];
-  metric_[v.index()] = metric_at(target);
-  hint_[v.index()] = curves_.triangle_near(target).index();
-  changed_.clear();
-  double new_min_quality = 1.0;
-  for (std::uint32_t t : ball_) {
-    changed_.push_back(candidate_of(TriangleId(t), v, moved_to));
-    new_min_quality = std::min(new_min_quality, quality_of(changed_.back()));
-  }
-  const auto restore = [&] {
-    metric_[v.index()] = saved_metric;
-    hint_[v.index()] = saved_hint;
-    return false;
-  };
-  if (!(new_min_quality > kRelocationGain * old_min_quality)) return restore();
-  if (!check_shapes(changed_, 0.0) || !check_surface(changed_, v.index(), nullptr, cone)) return restore();
-  others_.clear();
-  if (!check_input(ball_, changed_, others_) || !check_crossings(changed_, ball_)) return restore();
-  commit_samples(ball_, changed_, others_);
-  update_grid(ball_, changed_);
-  mesh_.set_position(v, moved_to);
+  // A line vertex has no single normal (zero: the cone is taken at its smooth neighbours).
+  if (!try_move(v, moved_to, metric_at(target), Vector3{}, curves_.triangle_near(target).index(), old_min_quality, cone)) return false;
   curve_[v.index()] = target;
-  ++relocations;
   return true;
 }
 
@@ -1187,17 +1142,7 @@ std::string_view remesh_refusal_name(RemeshRefusal refusal) {
 }
 
 double resolve_remesh_hausdorff(const SurfaceMesh& mesh, const RemeshOptions& options) {
-  if (options.hausdorff.has_value() == options.hausdorff_relative.has_value()) {
-    throw Error("remesh: give exactly one of hausdorff (mm) and hausdorff_relative (fraction of the bounding-box diagonal)");
-  }
-  if (options.hausdorff) {
-    if (!(*options.hausdorff > 0.0)) throw Error("remesh: hausdorff must be positive, got " + std::to_string(*options.hausdorff));
-    return *options.hausdorff;
-  }
-  if (!(*options.hausdorff_relative > 0.0 && *options.hausdorff_relative < 1.0)) {
-    throw Error("remesh: hausdorff_relative must be in (0, 1), got " + std::to_string(*options.hausdorff_relative));
-  }
-  return *options.hausdorff_relative * mesh.bounding_box_diagonal();
+  return resolve_hausdorff_tolerance(mesh, options.hausdorff, options.hausdorff_relative, "remesh");
 }
 
 MetricField remesh(SurfaceMesh& mesh, const MetricField& metric, const RemeshOptions& options, RemeshReport* report_out,

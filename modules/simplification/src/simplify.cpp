@@ -21,6 +21,7 @@
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
+#include "anatomesh/core/tolerance.h"
 #include "anatomesh/core/topology.h"
 #include "anatomesh/core/triangle_geometry.h"
 #include "anatomesh/core/triangle_grid.h"
@@ -37,7 +38,6 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 // and the brain template: at 100% it reached 1.13 ε on the hip bone, at 90% 1.04 ε on the
 // brain, at 85% at most 0.94 ε (docs/benchmarks.md).
 constexpr double kWorkingFraction = 0.85;
-constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabelInterface | kEdgeRequired;
 
 // The frozen input surface.
 struct Reference {
@@ -506,49 +506,14 @@ void Simplifier::commit_samples() {
 }
 
 bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& excluded) {
-  for (std::size_t index = 0; index < changed.size(); ++index) {
-    const Candidate& k = changed[index];
-    // The changed triangles among themselves: a fan must not fold over itself.
-    for (std::size_t other = index + 1; other < changed.size(); ++other) {
-      const Candidate& m = changed[other];
-      if (overlap_beyond_contact(k.points, k.vertices, m.points.data(), m.vertices.data())) {
-        refuse(SimplifyRefusal::kSelfIntersection);
-        return false;
-      }
-    }
-    const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
-    const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
-    bool crossing = false;
-    grid_->for_each_near(low, high, [&](std::uint32_t u) {
-      if (crossing) return;
-      const auto v = mesh_.triangle(TriangleId(u));
-      if (std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
-      const Vector3 points[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
-      crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
-    });
-    if (crossing) {
-      refuse(SimplifyRefusal::kSelfIntersection);
-      return false;
-    }
-  }
-  return true;
+  if (!crosses_nearby(changed, *grid_, mesh_, excluded)) return true;
+  refuse(SimplifyRefusal::kSelfIntersection);
+  return false;
 }
 
 bool Simplifier::try_collapse(Corner c) {
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
-  const std::uint8_t a_tags = mesh_.vertex_tags(a);
-  const std::uint8_t edge = mesh_.edge_tags(c);
-  if (a_tags & (kVertexCorner | kVertexRequired | kVertexNonManifold) || (edge & kEdgeRequired)) {
-    refuse(SimplifyRefusal::kFeature);
-    return false;
-  }
-  // A vertex on a feature line may only slide along that line onto a vertex of the same line.
-  if (a_tags & kVertexRidge) {
-    if (!(edge & kFeatureEdgeTags) || !(mesh_.vertex_tags(b) & (kVertexRidge | kVertexCorner))) {
-      refuse(SimplifyRefusal::kFeature);
-      return false;
-    }
-  } else if (edge & kFeatureEdgeTags) {
+  if (!collapse_keeps_features(mesh_, c)) {
     refuse(SimplifyRefusal::kFeature);
     return false;
   }
@@ -755,17 +720,7 @@ std::string_view simplify_refusal_name(SimplifyRefusal refusal) {
 }
 
 double resolve_hausdorff(const SurfaceMesh& mesh, const SimplifyOptions& options) {
-  if (options.hausdorff.has_value() == options.hausdorff_relative.has_value()) {
-    throw Error("simplify: give exactly one of hausdorff (mm) and hausdorff_relative (fraction of the bounding-box diagonal)");
-  }
-  if (options.hausdorff) {
-    if (!(*options.hausdorff > 0.0)) throw Error("simplify: hausdorff must be positive, got " + std::to_string(*options.hausdorff));
-    return *options.hausdorff;
-  }
-  if (!(*options.hausdorff_relative > 0.0 && *options.hausdorff_relative < 1.0)) {
-    throw Error("simplify: hausdorff_relative must be in (0, 1), got " + std::to_string(*options.hausdorff_relative));
-  }
-  return *options.hausdorff_relative * mesh.bounding_box_diagonal();
+  return resolve_hausdorff_tolerance(mesh, options.hausdorff, options.hausdorff_relative, "simplify");
 }
 
 SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const Logger& logger) {

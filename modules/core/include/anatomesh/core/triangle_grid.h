@@ -3,12 +3,15 @@
 // nearby triangle of the mesh — not only its rings — for self-intersection.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
 
+#include "anatomesh/core/surface_mesh.h"
+#include "anatomesh/core/triangle_geometry.h"
 #include "anatomesh/core/vector3.h"
 
 namespace anatomesh {
@@ -116,5 +119,32 @@ class TriangleGrid {
   std::uint32_t generation_ = 0;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
 };
+
+// Whether a set of triangles about to replace some of `mesh`'s would cross anything: one another
+// (a fan folding over itself) or a nearby triangle of the mesh other than the `excluded` ones
+// (those they replace), contact at shared vertices and edges allowed (overlap_beyond_contact).
+// Candidate has `points` (array of 3 Vector3) and `vertices` (array of 3 vertex slots). The
+// simplifier's and the remesher's guard.
+template <class Candidate>
+bool crosses_nearby(const std::vector<Candidate>& changed, TriangleGrid& grid, const SurfaceMesh& mesh,
+                    const std::vector<std::uint32_t>& excluded) {
+  for (std::size_t index = 0; index < changed.size(); ++index) {
+    const Candidate& k = changed[index];
+    for (std::size_t other = index + 1; other < changed.size(); ++other) {
+      if (overlap_beyond_contact(k.points, k.vertices, changed[other].points.data(), changed[other].vertices.data())) return true;
+    }
+    const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
+    const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
+    bool crossing = false;
+    grid.for_each_near(low, high, [&](std::uint32_t u) {
+      if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+      const auto v = mesh.triangle(TriangleId(u));
+      const Vector3 points[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
+      crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
+    });
+    if (crossing) return true;
+  }
+  return false;
+}
 
 }  // namespace anatomesh

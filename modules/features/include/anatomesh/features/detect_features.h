@@ -31,6 +31,15 @@ struct FeatureReport {
 // kVertexRidge: "moves only along its line" is the same rule for all three kinds.
 FeatureReport detect_features(SurfaceMesh& mesh, const FeatureOptions& options);
 
+// The edge tags that make an edge part of a feature line.
+constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabelInterface | kEdgeRequired;
+
+// Whether collapsing the edge opposite c — removing a = vertex(next(c)) onto b = vertex(prev(c)) —
+// keeps the features: a corner, required or non-manifold vertex never goes, nor a required edge;
+// a vertex on a feature line only slides along that line onto a vertex of it (line or corner);
+// a smooth vertex never collapses along a feature edge. The simplifier's and the remesher's rule.
+bool collapse_keeps_features(const SurfaceMesh& mesh, Corner c);
+
 // The other ends of the feature edges (ridge, boundary, interface, required) at v; writes up to
 // `capacity` of them to `out` and returns how many there are (2 on a plain line).
 int feature_line_neighbours(const SurfaceMesh& mesh, VertexId v, VertexId* out, int capacity);
