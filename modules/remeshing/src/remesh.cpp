@@ -670,7 +670,9 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
       refuse(RemeshRefusal::kFeature);
       return false;
     }
-    position = position_at(location);
+    // On the line's curve, pulled toward the flat input where the curve bulges off it (a long
+    // straight-chorded ridge between two corners: the hip's split of one was refused for 0.9ε).
+    position = within_flat_envelope(position_at(location), curves_.triangle_near(location));
     pending_metric_ = metric_at(location);
     pending_hint_ = curves_.triangle_near(location).index();
     pending_normal_ = Vector3{};
@@ -922,7 +924,7 @@ bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
   const CurveLocation& second = curve_[ends[1].index()];
   if ((!first.edge.valid() && !first.vertex.valid()) || (!second.edge.valid() && !second.vertex.valid())) return false;
   if (!curves_.midpoint(first, second, target)) return false;
-  const Vector3 moved_to = position_at(target);
+  const Vector3 moved_to = within_flat_envelope(position_at(target), curves_.triangle_near(target));
   const Vector3 p = mesh_.position(v);
   if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
   double old_min_quality = 1.0;
