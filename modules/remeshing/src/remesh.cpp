@@ -6,12 +6,14 @@
 // The checks, in the order they run (cheapest and most refusing first):
 //   shape     — no new triangle flat or below the quality floor in the metric;
 //   topology  — SurfaceMesh's link, valence and boundary rules;
-//   surface   — the centre of every new triangle and the midpoint of every new edge within ε of
-//               the support and of the flat reference, and the triangle's normal within θ of the
-//               support's normal there and at its smooth vertices (no flipped or folded triangle);
-//   input     — the reference's vertices and triangle centres (the samples, each attached to the
-//               working triangle nearest to it) within ε of the new triangles: the other side of
-//               the two-sided bound;
+//   surface   — every new vertex, and a barycentric grid of step ≈ ε over every new triangle,
+//               within 0.9ε of the flat reference (the input the promise is measured against);
+//               each new triangle's normal within θ of the support's normal at its smooth
+//               vertices (at its centre when all three are feature vertices), or no farther than
+//               the triangles it replaces: no flipped or folded triangle;
+//   input     — the reference's samples (vertices, a grid inside each triangle, points at most ε
+//               apart on each edge), each attached to a working triangle, within 0.9ε of the new
+//               triangles (first fit): the other side of the two-sided bound;
 //   crossing  — no new triangle meets a nearby triangle (a spatial hash of all triangles).
 // The metric kind is a template parameter: isotropic fields run with scalar sizes, anisotropic
 // ones with tensors, and no inner loop asks which.
