@@ -36,14 +36,6 @@ class StderrLogger final : public anatomesh::Logger {
   }
 };
 
-std::map<std::int32_t, double> label_areas(const anatomesh::SurfaceMesh& mesh) {
-  std::map<std::int32_t, double> areas;
-  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
-    if (mesh.is_triangle_alive(anatomesh::TriangleId(t))) areas[mesh.label(anatomesh::TriangleId(t))] += mesh.triangle_area(anatomesh::TriangleId(t));
-  }
-  return areas;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,7 +73,7 @@ int main(int argc, char** argv) {
       const SelfIntersectionReport crossings = find_self_intersections(mesh, 10);
       const std::size_t input_crossings = find_self_intersections(input, 10).intersecting_pair_count;
       const SurfaceCheckReport check = check_surface(mesh);
-      const auto before = label_areas(input), after = label_areas(mesh);
+      const auto before = area_per_label(input), after = area_per_label(mesh);
       double worst_area_change = 0.0;
       std::int32_t worst_label = 0;
       for (const auto& [label, area] : before) {

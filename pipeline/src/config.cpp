@@ -199,34 +199,29 @@ void finalize_case(CaseConfig& config, const std::string& where) {
   }
   const auto stages = config.get_string_list("stages");
   if (stages.empty()) throw Error(where + ": stages must list at least one stage");
-  if (config.is_set("simplify.hausdorff") && config.is_set("simplify.hausdorff_relative")) {
-    throw Error(where + ": give either simplify.hausdorff (mm) or simplify.hausdorff_relative (fraction of the "
-                "bounding-box diagonal), not both");
+  // Sections with a tolerance: never both keys; with size bounds: h_min at most h_max.
+  for (const std::string section : {"simplify", "metric", "remesh"}) {
+    if (config.is_set(section + ".hausdorff") && config.is_set(section + ".hausdorff_relative")) {
+      throw Error(where + ": give either " + section + ".hausdorff (mm) or " + section +
+                  ".hausdorff_relative (fraction of the bounding-box diagonal), not both");
+    }
   }
-  if (config.is_set("metric.hausdorff") && config.is_set("metric.hausdorff_relative")) {
-    throw Error(where + ": give either metric.hausdorff (mm) or metric.hausdorff_relative (fraction of the "
-                "bounding-box diagonal), not both");
+  for (const std::string section : {"metric", "remesh"}) {
+    const std::string h_min = section + ".h_min", h_max = section + ".h_max";
+    if (config.has_value(h_min) && config.has_value(h_max) && config.get_real(h_min) > config.get_real(h_max)) {
+      throw Error(where + ": " + h_min + " (" + format_value(config.value(h_min)) + " mm) exceeds " + h_max + " (" +
+                  format_value(config.value(h_max)) + " mm)");
+    }
   }
-  if (config.has_value("metric.h_min") && config.has_value("metric.h_max") &&
-      config.get_real("metric.h_min") > config.get_real("metric.h_max")) {
-    throw Error(where + ": metric.h_min (" + format_value(config.value("metric.h_min")) + " mm) exceeds metric.h_max (" +
-                format_value(config.value("metric.h_max")) + " mm)");
-  }
-  if (config.is_set("remesh.hausdorff") && config.is_set("remesh.hausdorff_relative")) {
-    throw Error(where + ": give either remesh.hausdorff (mm) or remesh.hausdorff_relative (fraction of the "
-                "bounding-box diagonal), not both");
-  }
-  if (config.has_value("remesh.h_min") && config.has_value("remesh.h_max") &&
-      config.get_real("remesh.h_min") > config.get_real("remesh.h_max")) {
-    throw Error(where + ": remesh.h_min (" + format_value(config.value("remesh.h_min")) + " mm) exceeds remesh.h_max (" +
-                format_value(config.value("remesh.h_max")) + " mm)");
-  }
-  const std::vector<std::string> order{"surface", "smooth", "simplify", "metric", "remesh", "volume"};
+  // The order is the schema's list of stage names.
+  const std::vector<std::string_view>& order = find_key("", "stages")->choices;
+  std::string order_text;
+  for (const std::string_view stage : order) order_text += (order_text.empty() ? "" : ", ") + std::string(stage);
   std::size_t last = 0;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const std::size_t position = static_cast<std::size_t>(std::find(order.begin(), order.end(), stages[i]) - order.begin());
     if (i > 0 && position <= last) {
-      throw Error(where + ": stages must be in the order surface, smooth, simplify, metric, remesh, volume, each at most once; got " +
+      throw Error(where + ": stages must be in the order " + order_text + ", each at most once; got " +
                   format_value(config.value("stages")));
     }
     last = position;

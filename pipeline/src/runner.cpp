@@ -264,6 +264,29 @@ nlohmann::json run_reconstruct_stage(SurfaceMesh& surface, PointCloud cloud, con
   return {{"reconstruction", to_json(reconstruction)}, {"checks", surface_checks_json(surface)}};
 }
 
+namespace {
+
+// The size keys the metric and remesh sections share (MMG's hmin, hmax, hsiz, hgrad, and the
+// anisotropy and ridge angle).
+void read_metric_sizes(const CaseConfig& config, const std::string& section, MetricOptions& options) {
+  if (config.has_value(section + ".h_min")) options.h_min = config.get_real(section + ".h_min");
+  if (config.has_value(section + ".h_max")) options.h_max = config.get_real(section + ".h_max");
+  if (config.has_value(section + ".h_size")) options.h_size = config.get_real(section + ".h_size");
+  options.gradation = config.get_real(section + ".gradation");
+  options.anisotropic = config.get_bool(section + ".anisotropic");
+  options.ridge_angle_deg = config.get_real(section + ".ridge_angle_deg");
+}
+
+// The user metric named by `key` (a .sol, relative to the config), one value per vertex slot of the
+// surface it is for; empty when the key is not given.
+std::vector<SymmetricMatrix3> read_user_metric(const CaseConfig& config, const std::string& key, std::size_t vertex_count) {
+  if (!config.has_value(key)) return {};
+  const std::filesystem::path file = resolve_path(config, config.get_string(key));
+  return user_metric_from_solution(read_medit_solution(file), vertex_count, file.string() + " (" + key + ")");
+}
+
+}  // namespace
+
 MetricOptions metric_options(const CaseConfig& config) {
   MetricOptions options;
   if (config.has_value("metric.hausdorff")) {
@@ -271,12 +294,7 @@ MetricOptions metric_options(const CaseConfig& config) {
   } else {
     options.hausdorff_relative = config.get_real("metric.hausdorff_relative");
   }
-  if (config.has_value("metric.h_min")) options.h_min = config.get_real("metric.h_min");
-  if (config.has_value("metric.h_max")) options.h_max = config.get_real("metric.h_max");
-  if (config.has_value("metric.h_size")) options.h_size = config.get_real("metric.h_size");
-  options.gradation = config.get_real("metric.gradation");
-  options.anisotropic = config.get_bool("metric.anisotropic");
-  options.ridge_angle_deg = config.get_real("metric.ridge_angle_deg");
+  read_metric_sizes(config, "metric", options);
   options.curvature.rings = static_cast<int>(config.get_integer("metric.rings"));
   return options;
 }
@@ -286,11 +304,7 @@ MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig&
   MetricStageResult result{surface, {}};
   result.surface.compact();
   MetricOptions options = metric_options(config);
-  if (config.has_value("metric.size_file")) {
-    const std::filesystem::path file = resolve_path(config, config.get_string("metric.size_file"));
-    options.user_metric = user_metric_from_solution(read_medit_solution(file), result.surface.vertex_slot_count(),
-                                                    file.string() + " (metric.size_file)");
-  }
+  options.user_metric = read_user_metric(config, "metric.size_file", result.surface.vertex_slot_count());
   MetricReport report;
   result.field = compute_metric(result.surface, options, &report, logger);
   stage_json["metric"] = {{"vertices", report.vertex_count},
@@ -340,14 +354,6 @@ nlohmann::json to_json(const UnitMeshReport& r) {
           {"quality_histogram", r.quality_histogram}};
 }
 
-std::map<std::int32_t, double> area_per_label(const SurfaceMesh& mesh) {
-  std::map<std::int32_t, double> areas;
-  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
-    if (mesh.is_triangle_alive(TriangleId(t))) areas[mesh.label(TriangleId(t))] += mesh.triangle_area(TriangleId(t));
-  }
-  return areas;
-}
-
 }  // namespace
 
 MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
@@ -364,18 +370,9 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   // The metric for ε/2: a chord of length √2 (the longest a unit mesh keeps) then deviates by ε.
   MetricOptions metric;
   metric.hausdorff = 0.5 * epsilon;
-  if (config.has_value("remesh.h_min")) metric.h_min = config.get_real("remesh.h_min");
-  if (config.has_value("remesh.h_max")) metric.h_max = config.get_real("remesh.h_max");
-  if (config.has_value("remesh.h_size")) metric.h_size = config.get_real("remesh.h_size");
-  metric.gradation = config.get_real("remesh.gradation");
+  read_metric_sizes(config, "remesh", metric);
   metric.line_hausdorff = config.get_real("remesh.line_tolerance") * epsilon;
-  metric.anisotropic = config.get_bool("remesh.anisotropic");
-  metric.ridge_angle_deg = options.ridge_angle_deg;
-  if (config.has_value("remesh.metric_file")) {
-    const std::filesystem::path file = resolve_path(config, config.get_string("remesh.metric_file"));
-    metric.user_metric = user_metric_from_solution(read_medit_solution(file), surface.vertex_slot_count(),
-                                                   file.string() + " (remesh.metric_file)");
-  }
+  metric.user_metric = read_user_metric(config, "remesh.metric_file", surface.vertex_slot_count());
   MetricReport metric_report;
   const MetricField field = compute_metric(surface, metric, &metric_report, logger);
   RemeshReport report;

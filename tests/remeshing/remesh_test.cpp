@@ -25,14 +25,6 @@ MetricField uniform_metric(const SurfaceMesh& mesh, double size) {
   return {std::vector<SymmetricMatrix3>(mesh.vertex_slot_count(), SymmetricMatrix3::isotropic(size)), false};
 }
 
-std::map<std::int32_t, double> label_areas(const SurfaceMesh& mesh) {
-  std::map<std::int32_t, double> areas;
-  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
-    if (mesh.is_triangle_alive(TriangleId(t))) areas[mesh.label(TriangleId(t))] += mesh.triangle_area(TriangleId(t));
-  }
-  return areas;
-}
-
 // The checks every remeshed surface must pass, measured independently.
 void expect_promises_kept(const SurfaceMesh& input, const SurfaceMesh& output, double epsilon) {
   const HausdorffReport distance = measure_hausdorff(output, input, {.tolerance_mm = epsilon});
@@ -141,7 +133,7 @@ TEST(Remesh, CarriesLabelsAndKeepsTheirAreas) {
   RemeshReport report;
   remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
   EXPECT_GT(report.features.label_interface_edge_count, 0u);
-  const auto before = label_areas(input), after = label_areas(mesh);
+  const auto before = area_per_label(input), after = area_per_label(mesh);
   ASSERT_EQ(after.size(), 2u);
   for (const auto& [label, area] : before) EXPECT_NEAR(after.at(label) / area, 1.0, 0.01) << "label " << label;
   EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.9);

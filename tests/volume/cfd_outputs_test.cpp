@@ -38,14 +38,6 @@ std::pair<int, std::string> run(const std::string& command) {
 
 std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
 
-std::map<std::int32_t, double> area_per_label(const SurfaceMesh& surface) {
-  std::map<std::int32_t, double> areas;
-  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
-    if (surface.is_triangle_alive(TriangleId(t))) areas[surface.label(TriangleId(t))] += surface.triangle_area(TriangleId(t));
-  }
-  return areas;
-}
-
 // Meshes `capped`, checks the done-when properties, writes every output and opens each with
 // its independent reader.
 // `quality_bounds`: whether every tetrahedron must meet min dihedral >= 10 degrees and

@@ -24,14 +24,6 @@ namespace {
 using testing::make_icosphere;
 using testing::make_open_tube;
 
-std::map<std::int32_t, double> area_per_label(const SurfaceMesh& surface) {
-  std::map<std::int32_t, double> areas;
-  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
-    if (surface.is_triangle_alive(TriangleId(t))) areas[surface.label(TriangleId(t))] += surface.triangle_area(TriangleId(t));
-  }
-  return areas;
-}
-
 TEST(CapOpenEnds, TubeGetsTwoFlatCapsWithTheirOwnFaceIds) {
   const double radius = 3.0;
   const SurfaceMesh tube = make_open_tube(radius, 15.0, 32);

@@ -268,7 +268,19 @@ class Remesher {
       if (!across.valid()) break;
       r = M::triangle_of(across);
     }
-    double best = reference_triangle_distance_squared(p, r);
+    double best = 0.0;
+    const bool found = fan_descent(p, r, bound, best);
+    start = r;
+    return found;
+  }
+  // Descent over the flat reference from triangle r: each step looks at every triangle sharing a
+  // vertex with the current one (through edges alone the descent stalls on the ties of a vertex's
+  // fan). Stops at the first of them within `bound` (true; r is that triangle), otherwise at a
+  // local minimum (false; r is its triangle). `best` is the last squared distance reached: a local
+  // minimum, hence an upper bound of the distance to the whole reference, so checks built on it
+  // are conservative.
+  bool fan_descent(const Vector3& p, TriangleId& r, double bound, double& best) const {
+    best = reference_triangle_distance_squared(p, r);
     for (int step = 0; step < 32; ++step) {
       TriangleId next = TriangleId::invalid();
       const auto v = reference_.triangle(r);
@@ -281,6 +293,7 @@ class Remesher {
           const double d = reference_triangle_distance_squared(p, t);
           if (d <= bound) {
             found = true;
+            best = d;
             next = t;
           } else if (d < best) {
             best = d;
@@ -289,38 +302,19 @@ class Remesher {
         });
       }
       if (found) {
-        start = next;
+        r = next;
         return true;
       }
       if (!next.valid()) break;
       r = next;
     }
-    start = r;
     return false;
   }
-  // Squared distance from p to the flat reference, searched from triangle r by descent: each step
-  // looks at every triangle sharing a vertex with the current one (through edges alone the descent
-  // stalls on the ties of a vertex's fan). A local minimum, hence an upper bound of the distance to
-  // the whole reference: the check is conservative. `nearest` receives the triangle it ends on.
+  // Squared distance from p to the flat reference by fan_descent from r (no early stop); `nearest`
+  // receives the triangle it ends on.
   double flat_distance_squared(const Vector3& p, TriangleId r, TriangleId* nearest = nullptr) const {
-    double best = reference_triangle_distance_squared(p, r);
-    for (int step = 0; step < 32 && best > 0.0; ++step) {
-      TriangleId next = TriangleId::invalid();
-      const auto v = reference_.triangle(r);
-      for (int i = 0; i < 3; ++i) {
-        reference_.for_each_corner_around(VertexId(v[i]), [&](Corner c) {
-          const TriangleId t = M::triangle_of(c);
-          if (t == r) return;
-          const double d = reference_triangle_distance_squared(p, t);
-          if (d < best) {
-            best = d;
-            next = t;
-          }
-        });
-      }
-      if (!next.valid()) break;
-      r = next;
-    }
+    double best = 0.0;
+    fan_descent(p, r, -1.0, best);
     if (nearest) *nearest = r;
     return best;
   }
@@ -1049,8 +1043,9 @@ std::size_t Remesher<Kind>::repair_pass() {
       const VertexId corner_vertex = mesh_.vertex(M::corner(TriangleId(t), i));
       repaired = mesh_.vertex_tags(corner_vertex) & kLineVertexTags ? try_relocate_on_line(corner_vertex) : try_relocate(corner_vertex);
     }
-    // Insertion: split the longest edge (on a feature line, at the line's curve) when every new
-    // triangle beats this one — the way out where corners and ridges leave nothing to collapse.
+    // Insertion: split the longest edge (on a feature line, at the line's curve) when no new
+    // triangle is worse than the ones it cuts — the way out where corners and ridges leave nothing
+    // to collapse.
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) {
       int longest = 0;
       double longest_length = 0.0;
@@ -1062,8 +1057,9 @@ std::size_t Remesher<Kind>::repair_pass() {
           longest = i;
         }
       }
-      const double quality = quality_of(TriangleId(t));
-      repaired = try_split(M::corner(TriangleId(t), longest), std::max(kSplitQualityFloor, 1.05 * quality));
+      // try_split never lets its triangles be worse than the ones it cuts (this one among them), so
+      // this triangle's quality is the floor.
+      repaired = try_split(M::corner(TriangleId(t), longest), quality_of(TriangleId(t)));
     }
     if (repaired) ++done;
   }
@@ -1167,7 +1163,7 @@ MetricField remesh(SurfaceMesh& mesh, const MetricField& metric, const RemeshOpt
     throw Error("remesh: the metric has " + std::to_string(metric.metrics.size()) + " tensors for " +
                 std::to_string(mesh.vertex_slot_count()) + " vertex slots");
   }
-  std::vector<SymmetricMatrix3> tensors(mesh.vertex_slot_count());
+  std::vector<SymmetricMatrix3> tensors;
   {
     const std::vector<std::uint32_t> old_to_new = mesh.compact();
     tensors.resize(mesh.vertex_slot_count());

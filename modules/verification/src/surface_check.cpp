@@ -263,4 +263,12 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
   return report;
 }
 
+std::map<std::int32_t, double> area_per_label(const SurfaceMesh& mesh) {
+  std::map<std::int32_t, double> areas;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (mesh.is_triangle_alive(TriangleId(t))) areas[mesh.label(TriangleId(t))] += mesh.triangle_area(TriangleId(t));
+  }
+  return areas;
+}
+
 }  // namespace anatomesh

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -60,5 +61,9 @@ struct SurfaceCheckReport {
 };
 
 SurfaceCheckReport check_surface(const SurfaceMesh& mesh);
+
+// Area of the live triangles of each label (mm²), for the promise that a stage keeps every label's
+// (face id's) area.
+std::map<std::int32_t, double> area_per_label(const SurfaceMesh& mesh);
 
 }  // namespace anatomesh
