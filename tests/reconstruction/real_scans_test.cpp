@@ -29,15 +29,10 @@ void print_distance(const std::string& what, const HausdorffReport& distance, do
 // The merged scans are the points the zipper surface was built from.  Grid simplification to
 // 0.001 (0.4% of the diagonal) keeps the test to seconds; bench/reconstruct_bench has the rest.
 //
-// Fairness about the zipper's holes and trimming: the zipper surface leaves the base open and
-// was built by trimming and averaging overlapping scans, so the reconstruction legitimately has
-// surface where the zipper has none (unscanned base bridged, stray scan sheets a few units in
-// 1000 off the averaged surface).  The promise is therefore split: every point of the zipper
-// surface is within 1% of the diagonal of the reconstruction (nothing is lost), and on the other
-// side at most 0.1% of the reconstruction's samples lie farther than 1% from the zipper, with the
-// strict two-sided figure reported and bounded at 2%.  Measured (grid 0.001, perimeter bound 15
-// spacings): zipper -> reconstruction 0.64%, reconstruction -> zipper 1.42% with 0.06% of the
-// samples over 1%.
+// The perimeter bound of 6 spacings keeps the front from bridging the gaps the scanner left (the
+// base that sat on the turntable): with 15 spacings those triangles lay 1.39% of the diagonal from
+// the zipper, which leaves the same gaps open.  The promise is the issue's, strict and two-sided:
+// within 1% of the diagonal.  Measured: 0.89% (reconstruction -> zipper), 0.74% the other way.
 TEST(ReconstructRealScans, MergedBunnyScansMatchTheZipperSurface) {
   SHARED_PATH(points_path, "pointclouds/bunny_scans_merged_points.ply");
   SHARED_PATH(zipper_path, "surfaces/stanford_bunny_zipper.ply");
@@ -45,7 +40,7 @@ TEST(ReconstructRealScans, MergedBunnyScansMatchTheZipperSurface) {
   const double diagonal = zipper.bounding_box_diagonal();
   ReconstructionReport report;
   const SurfaceMesh mesh = reconstruct_surface(read_point_cloud(points_path),
-                                              {.grid_cell_mm = 0.001, .advancing_front_max_perimeter_spacings = 15.0}, &report);
+                                              {.grid_cell_mm = 0.001, .advancing_front_max_perimeter_spacings = 6.0}, &report);
   const SurfaceCheckReport checks = check_surface(mesh);
   EXPECT_TRUE(checks.manifold);
   EXPECT_TRUE(checks.consistently_oriented);
@@ -58,9 +53,8 @@ TEST(ReconstructRealScans, MergedBunnyScansMatchTheZipperSurface) {
   std::cout << "bunny: " << report.input_points << " points, " << report.outliers_removed << " outliers, " << report.points_used
             << " used, " << report.triangles << " triangles, " << report.holes.size() << " holes\n";
   print_distance("bunny advancing front vs zipper", distance, diagonal);
-  EXPECT_LT(distance.from_second_max_mm, 0.01 * diagonal);  // zipper -> reconstruction
-  EXPECT_LT(distance.fraction_over_tolerance, 0.001);
-  EXPECT_LT(distance.max_mm, 0.02 * diagonal);
+  EXPECT_LT(distance.max_mm, 0.01 * diagonal);
+  EXPECT_EQ(distance.samples_over_tolerance, 0u);
   EXPECT_LT(distance.mean_mm, 0.001 * diagonal);
 }
 
