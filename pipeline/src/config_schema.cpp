@@ -111,8 +111,9 @@ const std::vector<KeyDescriptor>& table() {
       {"smooth", "keep_label_interfaces", ValueType::kBool, "", true, 0, 0, {},
        "Keep vertices between triangles of different labels fixed.", ""},
       {"smooth", "prevent_self_intersections", ValueType::kBool, "", true, 0, 0, {},
-       "Where the smoothed surface crosses itself (a folded thin sheet, a closed narrow gap), put the vertices "
-       "of the crossing triangles, then their rings, back to their input positions until no new crossing is left.", ""},
+       "Where the smoothed surface crosses itself (a folded thin sheet, a closed narrow gap), take back the "
+       "smoothing of the vertices of the crossing triangles, then of their rings, by halves (1/2, 1/4, 1/8, then "
+       "all) until no new crossing is left.", ""},
       {"smooth", "preserve_ridges", ValueType::kBool, "", false, 0, 0, {},
        "Detect ridges first and let ridge vertices move only along them. Off by default: on raw voxel "
        "surfaces every staircase step looks like a ridge.", ""},

@@ -167,42 +167,48 @@ double mean_dihedral_deviation_deg(const SurfaceMesh& mesh) {
 
 namespace {
 
-// Puts the vertices of crossing triangles back to their input positions, growing the set by one
-// ring per round while crossings remain; stops when a round has nothing new to revert (what is
-// left crossed in the input already). Returns the number of reverted vertices.
+// Takes back part of the smoothing where the smoothed surface crosses itself: each vertex of a
+// crossing triangle keeps half of its displacement, then a quarter, an eighth, then none; a vertex
+// already back at its input position that still crosses passes the step on to its ring. Halving
+// first matters: a vertex put straight back leaves a patch of raw voxel staircase in a smoothed
+// surface, whose folds of a hundredth of a voxel are ridges and slivers to every later stage (the
+// MNI brain's sulci, 50 iterations: put straight back, 22 vertices, and 18 triangles of the
+// geometric mesh at 0.1% below quality 0.1, the worst, 0.024, on raw voxel-edge positions; halved,
+// 6 vertices and 8 triangles; steps of 3/4 gave 7 triangles for 60% more time).
+// Stops when a round has nothing left to take back (what still crosses crossed in the input).
+// Returns the number of vertices that gave back any of their displacement.
 std::size_t revert_crossings(SurfaceMesh& mesh, const Rings& rings, const std::vector<Vector3>& original, std::size_t& remaining) {
-  std::vector<char> reverted(original.size(), 0);
-  std::size_t reverted_count = 0;
-  for (int round = 0; round < 64; ++round) {
+  const std::vector<Vector3> smoothed(mesh.positions().begin(), mesh.positions().end());
+  // Displacement kept, in sixteenths of the smoothing's: 16 → 8 → 4 → 2 → 0.
+  std::vector<std::uint8_t> kept(original.size(), 16);
+  for (int round = 0; round < 256; ++round) {
     const SelfIntersectionReport crossings = find_self_intersections(mesh, std::numeric_limits<std::size_t>::max());
     remaining = crossings.intersecting_pair_count;
     if (remaining == 0) break;
-    std::vector<std::uint32_t> to_revert;
+    std::vector<std::uint32_t> to_reduce;
     for (const auto& [first, second] : crossings.pairs) {
       for (std::uint32_t t : {first, second}) {
         for (std::uint32_t v : mesh.triangle(TriangleId(t))) {
-          if (!reverted[v]) {
-            to_revert.push_back(v);
+          if (kept[v] > 0) {
+            to_reduce.push_back(v);
           } else {
             // Already back and still crossing: its smoothed neighbours are the cause.
             for (std::uint32_t i = rings.start[v]; i < rings.start[v + 1]; ++i) {
-              if (!reverted[rings.neighbour[i]]) to_revert.push_back(rings.neighbour[i]);
+              if (kept[rings.neighbour[i]] > 0) to_reduce.push_back(rings.neighbour[i]);
             }
           }
         }
       }
     }
-    std::size_t newly = 0;
-    for (std::uint32_t v : to_revert) {
-      if (reverted[v]) continue;
-      reverted[v] = 1;
-      mesh.set_position(VertexId(v), original[v]);
-      ++newly;
+    std::sort(to_reduce.begin(), to_reduce.end());
+    to_reduce.erase(std::unique(to_reduce.begin(), to_reduce.end()), to_reduce.end());
+    if (to_reduce.empty()) break;
+    for (std::uint32_t v : to_reduce) {
+      kept[v] = kept[v] > 2 ? static_cast<std::uint8_t>(kept[v] / 2) : 0;
+      mesh.set_position(VertexId(v), original[v] + (static_cast<double>(kept[v]) / 16.0) * (smoothed[v] - original[v]));
     }
-    reverted_count += newly;
-    if (newly == 0) break;
   }
-  return reverted_count;
+  return static_cast<std::size_t>(std::count_if(kept.begin(), kept.end(), [](std::uint8_t k) { return k < 16; }));
 }
 
 }  // namespace

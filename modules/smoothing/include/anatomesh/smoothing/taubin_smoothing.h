@@ -28,7 +28,8 @@ struct SmoothingOptions {
   bool keep_label_interfaces = true;
   // Smoothing can fold a thin sheet or close a narrow gap (brain sulci): where the smoothed
   // surface self-intersects, the vertices of the crossing triangles (then their rings, round by
-  // round) go back to their input positions until no crossing is left that the input did not have.
+  // round) give back half their displacement, then half again, then all of it, until no crossing
+  // is left that the input did not have.
   bool prevent_self_intersections = true;
 };
 
@@ -47,7 +48,7 @@ struct SmoothingReport {
   // as smoothing spreads curvature evenly over a round object).
   double roughness_before_deg = 0.0;
   double roughness_after_deg = 0.0;
-  std::size_t reverted_vertex_count = 0;            // vertices put back to stop a crossing
+  std::size_t reverted_vertex_count = 0;            // vertices that gave back any displacement to stop a crossing
   std::size_t self_intersecting_pairs_after = 0;    // crossings left (only those of the input)
   double seconds = 0.0;
 };
