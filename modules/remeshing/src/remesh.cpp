@@ -47,6 +47,12 @@ constexpr double kShortEdge = 0.7071067811865476;  // 1/√2: collapse below
 // cuts it again, but a little slack lets collapses through where √2 exactly refused most of them
 // (measured: 97.1% -> 98.5% unit edges on the femur at 0.1%).
 constexpr double kCollapseLongEdge = 1.6;
+// In the repair pass a collapse that removes a triangle below the quality floor may make an edge
+// up to this long: one edge outside [1/√2, √2] costs less than a sliver, and no split follows to
+// cut it again. Measured at 0.1% (METRIC_FACTOR=0.5 bench/remesh_table): triangles below 0.3 on the
+// MNI brain 150 -> 120 (3.0: 103), foot bones unit edges 84.8% -> 85.4%; hip, Nefertiti and bunny
+// unchanged to the third digit.
+constexpr double kRepairCollapseLongEdge = 2.2;
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
 // after it repair them, so it refuses only what is nearly flat.
 constexpr double kSplitQualityFloor = 0.02;
@@ -181,7 +187,8 @@ class Remesher {
   }
 
   std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0;
-  // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled).
+  // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
+  // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusals{};
   // Split, collapse, flip, relocation: which operation refused, for the debug log.
@@ -1099,6 +1106,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
       break;
     }
   }
+  remesher.collapse_long_edge = kRepairCollapseLongEdge;
   for (int round = 0; round < 3; ++round) {
     if (remesher.repair_pass() == 0) break;
   }
