@@ -93,6 +93,34 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
   EXPECT_TRUE(saw_volume);
 }
 
+// A marching-cubes organ surface, the kind issue 5's done-when is about: the MNI brain template's
+// iso-surface at 80 (largest component), smoothed, simplified and remeshed at 0.1% through the
+// pipeline. The stage itself fails on a broken promise (distance, crossings, topology, label
+// areas); the unit-mesh figures asserted are the issue's. Measured: 95.9% unit edges, mean
+// quality 0.927, 0.98 ε; the minimum quality (0.021, in the deep sulcal creases) is not asserted.
+TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
+  const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
+  if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  testing::write_text_file(folder / "case.yaml",
+                           "name: brain\ninput: " + image.string() +
+                               "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
+                               "surface: {threshold: 80, largest_component: true}\n"
+                               "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
+  const CommandResult result = run_cli("run case.yaml", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "brain" / "report.json"));
+  const auto& stage = report["stages"].back();
+  ASSERT_EQ(stage["stage"], "remesh");
+  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  const auto& unit = stage["remeshing"]["output_in_metric"];
+  EXPECT_GE(unit["fraction_unit_edges"].get<double>(), 0.95);
+  EXPECT_GE(unit["mean_quality"].get<double>(), 0.9);
+  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), 1.02 * stage["hausdorff"]["bound_mm"].get<double>());
+  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
+  EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
+}
+
 // Issue 6's CFD case through the whole chain, as configs/vessel_cfd.yaml runs it: the real left
 // atrium, open at five ends, capped, remeshed with its caps into a computational mesh, then graded
 // tetrahedra; every tetrahedron within the quality bounds and OpenFOAM's checkMesh satisfied.
