@@ -133,6 +133,7 @@ nlohmann::json to_json(const VolumeReport& r) {
                           {"surface_size_mean_mm", r.surface_size_mean_mm},
                           {"surface_size_max_mm", r.surface_size_max_mm},
                           {"background_points", r.background_point_count},
+                          {"graded_run_abort", r.graded_run_abort.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.graded_run_abort)},
                           {"bands_by_depth", bands}}},
           {"sliver_repair", {{"below_dihedral_target_before", r.below_dihedral_target_before},
                              {"below_dihedral_target_after", r.below_dihedral_target_after},

@@ -275,6 +275,7 @@ void read_metric_sizes(const CaseConfig& config, const std::string& section, Met
   options.gradation = config.get_real(section + ".gradation");
   options.anisotropic = config.get_bool(section + ".anisotropic");
   options.ridge_angle_deg = config.get_real(section + ".ridge_angle_deg");
+  options.corner_proximity = config.get_bool(section + ".corner_proximity");
 }
 
 // The user metric named by `key` (a .sol, relative to the config), one value per vertex slot of the
@@ -316,6 +317,8 @@ MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig&
                           {"ridge_edges", report.ridge_edge_count},
                           {"ridge_vertices_with_sides", report.multi_side_vertex_count},
                           {"fallback_estimates", report.fallback_estimate_count},
+                          {"corner_proximity", options.corner_proximity},
+                          {"proximity_sized_vertices", report.proximity_sized_vertex_count},
                           {"size_min_mm", report.size_min_mm},
                           {"size_max_mm", report.size_max_mm},
                           {"size_mean_mm", report.size_mean_mm},
@@ -390,6 +393,8 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                              {"metric_hausdorff_mm", metric_report.hausdorff_mm},
                              {"line_hausdorff_mm", metric.line_hausdorff},
                              {"line_sized_vertices", metric_report.line_sized_vertex_count},
+                             {"corner_proximity", metric.corner_proximity},
+                             {"proximity_sized_vertices", metric_report.proximity_sized_vertex_count},
                              {"h_min_mm", metric_report.h_min_mm},
                              {"h_max_mm", metric_report.h_max_mm},
                              {"gradation", metric_report.gradation},

@@ -250,6 +250,62 @@ TEST(GeometricMetric, UserSizesAreIntersected) {
   }
 }
 
+// A 10 x 10 x 0.5 mm slab: flat faces ask for h_max everywhere, but each of its eight corners is
+// 0.5 mm from another, and gets that size with the corner proximity on (h_max with it off).
+TEST(GeometricMetric, CloseCornersBoundTheirSizes) {
+  for (const bool proximity : {false, true}) {
+    // make_cube's faces carry labels; the slab is one label, so its corners are ridge corners.
+    const SurfaceMesh cube = testing::make_cube(1.0);
+    std::vector<Vector3> positions;
+    for (const Vector3& p : cube.positions()) positions.push_back({10.0 * p.x, 10.0 * p.y, 0.5 * p.z});
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    for (std::uint32_t t = 0; t < cube.triangle_slot_count(); ++t) triangles.push_back(cube.triangle(TriangleId(t)));
+    SurfaceMesh slab = SurfaceMesh::from_triangles(positions, triangles);
+    MetricReport report;
+    const MetricField field =
+        compute_metric(slab, {.hausdorff = 0.01, .h_min = 0.05, .h_max = 20.0, .gradation = 1e6, .corner_proximity = proximity}, &report);
+    for (std::uint32_t i = 0; i < slab.vertex_slot_count(); ++i) {
+      ASSERT_TRUE(slab.vertex_tags(VertexId(i)) & kVertexCorner);
+      if (proximity) {
+        EXPECT_NEAR(largest_size(field.metrics[i]), 0.5, 1e-9);
+      } else {
+        EXPECT_NEAR(smallest_size(field.metrics[i]), 20.0, 1e-9);
+      }
+    }
+    EXPECT_EQ(report.proximity_sized_vertex_count, proximity ? 8u : 0u);
+  }
+}
+
+// A flat 20 mm square with a label strip 0.5 mm wide down its middle: the two pairs of junction
+// corners where the strip meets the rim are 0.5 mm apart, but corners on label interfaces keep
+// their curvature sizes (here h_max), so the small labels' areas are not refined away.
+TEST(GeometricMetric, LabelJunctionCornersKeepTheirSizes) {
+  const SurfaceMesh grid = testing::make_grid(40, 40, 0.5);
+  std::vector<Vector3> positions(grid.positions().begin(), grid.positions().end());
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::int32_t> labels;
+  for (std::uint32_t t = 0; t < grid.triangle_slot_count(); ++t) {
+    const auto v = grid.triangle(TriangleId(t));
+    triangles.push_back(v);
+    const double x = (positions[v[0]].x + positions[v[1]].x + positions[v[2]].x) / 3.0;
+    labels.push_back(x < 10.0 ? 1 : (x < 10.5 ? 2 : 3));
+  }
+  SurfaceMesh strip = SurfaceMesh::from_triangles(positions, triangles, labels);
+  MetricReport report;
+  const MetricField field = compute_metric(strip, {.hausdorff = 0.01, .h_min = 0.05, .h_max = 10.0, .gradation = 1e6}, &report);
+  std::size_t junctions = 0;
+  for (std::uint32_t i = 0; i < strip.vertex_slot_count(); ++i) {
+    const Vector3& p = strip.position(VertexId(i));
+    if ((std::abs(p.x - 10.0) < 1e-9 || std::abs(p.x - 10.5) < 1e-9) && (p.y < 1e-9 || p.y > 20.0 - 1e-9)) {
+      ++junctions;
+      EXPECT_TRUE(strip.vertex_tags(VertexId(i)) & kVertexCorner);
+      EXPECT_NEAR(smallest_size(field.metrics[i]), 10.0, 1e-9) << p.x << " " << p.y;
+    }
+  }
+  EXPECT_EQ(junctions, 4u);
+  EXPECT_EQ(report.proximity_sized_vertex_count, 0u);  // the rim's four corners are 20 mm apart
+}
+
 TEST(GeometricMetric, SolutionRoundTrip) {
   testing::TemporaryDirectory folder;
   SurfaceMesh torus = testing::make_torus(48, 16, 3.0, 1.0);

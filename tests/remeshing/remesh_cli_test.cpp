@@ -1,6 +1,8 @@
 // The `anatomesh remesh` subcommand and the pipeline's remesh stage, run as a user would.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <nlohmann/json.hpp>
 
 #include "anatomesh/mesh_io/solution_io.h"
@@ -119,6 +121,40 @@ TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
   EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), 1.02 * stage["hausdorff"]["bound_mm"].get<double>());
   EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
   EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
+}
+
+// Issue 5's last promise on a marching-cubes organ, through the command line as a user chains it:
+// the brain's computational mesh at 0.1% goes into TetGen as it is. On this surface TetGen's sized
+// second run aborted when measured ("scoutpoint: ori4 != 0", TetGen 1.5's point location on an
+// exactly coplanar configuration); the volume stage then meshes again without the size field and
+// says so in the report. Either way the tetrahedra must come, with the report telling which.
+TEST(RemeshCli, RealBrainComputationalMeshGoesIntoTetGen) {
+  const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
+  if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  for (const std::string command :
+       {"surface " + image.string() + " --threshold 80 --largest-component -o raw.ply", std::string("smooth raw.ply -o smooth.ply"),
+        std::string("simplify smooth.ply -o geometric.ply --hausdorff-relative 0.001"),
+        std::string("remesh geometric.ply -o computational.mesh --hausdorff-relative 0.001")}) {
+    const CommandResult step = run_cli(command, folder.path());
+    ASSERT_EQ(step.exit_code, 0) << command << "\n" << step.output;
+  }
+  const CommandResult result = run_cli("volume computational.mesh -o volume.vtu --report volume.json", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "volume.json"));
+  const auto& volume = report["volume"];
+  EXPECT_GT(volume["quality"]["tetrahedra"].get<std::size_t>(), 100000u);
+  const auto& size_field = volume["size_field"];
+  if (size_field["graded_run_abort"].is_null()) {
+    EXPECT_DOUBLE_EQ(size_field["gradation"].get<double>(), 1.3);
+    std::cout << "brain: graded run succeeded\n";
+  } else {
+    EXPECT_NE(size_field["graded_run_abort"].get<std::string>().find("killed by"), std::string::npos);
+    EXPECT_DOUBLE_EQ(size_field["gradation"].get<double>(), 0.0);
+    EXPECT_TRUE(size_field["bands_by_depth"].empty());
+    EXPECT_NE(result.output.find("meshing again without the size field"), std::string::npos) << result.output;
+    std::cout << "brain: graded run aborted, meshed without the size field\n";
+  }
 }
 
 // Issue 6's CFD case through the whole chain, as configs/vessel_cfd.yaml runs it: the real left

@@ -8,6 +8,7 @@
 #include <deque>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
@@ -70,6 +71,68 @@ bool positive_definite(const SymmetricMatrix3& m) {
 // A correction smaller than this relative amount is noise: without a floor the work list could
 // chase ever smaller improvements on nearly balanced edges.
 constexpr double kRelativeTolerance = 1e-7;
+
+// Corner proximity (MetricOptions::corner_proximity): for each corner, the distance to the nearest
+// other corner, both made by ridges and boundaries alone (a corner on a label interface is left
+// out, see the option). Candidates come from a hash grid of those corners with cells of four mean
+// feature edges, within two cells: farther corners do not need looking for, the curvature sizes
+// there being already smaller than the distance on every surface measured.
+bool touches_label_interface(const SurfaceMesh& mesh, VertexId v) {
+  bool touches = false;
+  mesh.for_each_corner_around(v, [&](Corner c) {
+    if ((mesh.edge_tags(SurfaceMesh::prev(c)) | mesh.edge_tags(SurfaceMesh::next(c))) & kEdgeLabelInterface) touches = true;
+  });
+  return touches;
+}
+
+std::vector<double> corner_proximity_distances(const SurfaceMesh& mesh) {
+  const std::uint32_t slots = mesh.vertex_slot_count();
+  std::vector<double> result(slots, std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> corners;
+  double edge_sum = 0.0;
+  std::size_t edge_count = 0;
+  for (std::uint32_t i = 0; i < slots; ++i) {
+    const VertexId v(i);
+    if (!mesh.is_vertex_alive(v) || !(mesh.vertex_tags(v) & kVertexRidge)) continue;
+    VertexId ends[8];
+    const int count = std::min(feature_line_neighbours(mesh, v, ends, 8), 8);
+    for (int k = 0; k < count; ++k) {
+      edge_sum += distance(mesh.position(v), mesh.position(ends[k]));
+      ++edge_count;
+    }
+    if ((mesh.vertex_tags(v) & kVertexCorner) && !touches_label_interface(mesh, v)) corners.push_back(i);
+  }
+  if (corners.size() < 2 || edge_count == 0) return result;
+  const double cell = 4.0 * edge_sum / static_cast<double>(edge_count);
+  const auto key_of = [&](const Vector3& p, int dx, int dy, int dz) {
+    const auto coordinate = [&](double x, int d) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + d + (1 << 20)) & 0x1FFFFF;
+    };
+    return (coordinate(p.x, dx) << 42) | (coordinate(p.y, dy) << 21) | coordinate(p.z, dz);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (std::uint32_t i : corners) grid[key_of(mesh.position(VertexId(i)), 0, 0, 0)].push_back(i);
+  const double radius = 2.0 * cell;
+  for (std::uint32_t i : corners) {
+    const Vector3& p = mesh.position(VertexId(i));
+    double best = std::numeric_limits<double>::infinity();
+    for (int dx = -2; dx <= 2; ++dx) {
+      for (int dy = -2; dy <= 2; ++dy) {
+        for (int dz = -2; dz <= 2; ++dz) {
+          const auto found = grid.find(key_of(p, dx, dy, dz));
+          if (found == grid.end()) continue;
+          for (std::uint32_t w : found->second) {
+            if (w == i) continue;
+            const double gap = distance(p, mesh.position(VertexId(w)));
+            if (gap <= radius) best = std::min(best, gap);
+          }
+        }
+      }
+    }
+    result[i] = best;
+  }
+  return result;
+}
 
 }  // namespace
 
@@ -275,6 +338,19 @@ MetricField compute_metric(SurfaceMesh& mesh, const MetricOptions& options, Metr
         if (!(reduced == metric)) ++report.line_sized_vertex_count;
         metric = field.anisotropic ? reduced : SymmetricMatrix3::isotropic(size_range(reduced)[0]);
       }
+    }
+  }
+  if (options.corner_proximity) {
+    const std::vector<double> proximity = corner_proximity_distances(mesh);
+    for (std::uint32_t i = 0; i < mesh.vertex_slot_count(); ++i) {
+      if (!std::isfinite(proximity[i])) continue;
+      const double size = std::max(proximity[i], report.h_min_mm);
+      SymmetricMatrix3& metric = field.metrics[i];
+      if (!(size < size_range(metric)[1] * (1.0 - 1e-12))) continue;
+      const SymmetricMatrix3 reduced = intersect_metrics(metric, SymmetricMatrix3::isotropic(size));
+      if (reduced == metric) continue;
+      ++report.proximity_sized_vertex_count;
+      metric = field.anisotropic ? reduced : SymmetricMatrix3::isotropic(size_range(reduced)[0]);
     }
   }
   report.metric_seconds = metric_time.seconds();

@@ -416,7 +416,7 @@ TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double
   const int status = child.wait();
 
   if (WIFSIGNALED(status)) {
-    throw Error(who + " was killed by " + signal_description(WTERMSIG(status)) +
+    throw TetGenAborted(who + " was killed by " + signal_description(WTERMSIG(status)) +
                 " (TetGen aborts on an assertion or crashes on input it cannot handle, such as crossing or "
                 "coplanar overlapping triangles)" + quote_output(console));
   }

@@ -5,10 +5,18 @@
 #include <string>
 #include <vector>
 
+#include "anatomesh/core/error.h"
 #include "anatomesh/core/surface_mesh.h"
 #include "anatomesh/core/tet_mesh.h"
 
 namespace anatomesh::volume_detail {
+
+// TetGen died of a signal (an assertion of its own, or a crash): the one failure a different set
+// of switches can get past, so the caller may want to tell it apart.
+class TetGenAborted : public Error {
+ public:
+  using Error::Error;
+};
 
 // A piecewise linear complex of triangles, in TetGen's terms.
 struct TetGenInput {
@@ -31,7 +39,7 @@ struct TetGenBackground {
 // orientation, TetGen's region numbers (with -A and no region list TetGen numbers the
 // enclosed subdomains 1, 2, ...) as region labels, and TetGen's boundary faces with their
 // facet markers.  Throws Error, naming the switches, when TetGen reports an error, is killed by
-// a signal, exits abnormally, produces no or malformed output, or runs longer than
+// a signal (TetGenAborted), exits abnormally, produces no or malformed output, or runs longer than
 // `timeout_seconds` (the child is then killed).
 TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double timeout_seconds,
                    const TetGenBackground& background = {});

@@ -357,7 +357,8 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
 
   std::vector<std::uint32_t> triangle_ids;
   TetGenInput input = make_input(surface, triangle_ids, slot_sizes);
-  const std::string switches = make_switches(options, graded);
+  std::string switches = make_switches(options, graded);
+  std::string graded_abandoned;
   double tetgen_seconds = 0.0;
   double first_pass_seconds = 0.0;
   std::size_t background_point_count = 0;
@@ -390,7 +391,19 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
     logger.info("size field grown with gradation " + number_text(options.gradation) + " over " +
                 std::to_string(background.points.size()) + " points; tetrahedralizing again with TetGen -" + switches);
     const Stopwatch second_stopwatch;
-    raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds, {&background, &field.sizes});
+    try {
+      raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds, {&background, &field.sizes});
+    } catch (const volume_detail::TetGenAborted& aborted) {
+      // TetGen 1.5's point location asserts on some exactly coplanar configurations that only
+      // the sized run's Steiner points reach (measured: the MNI brain's computational mesh at
+      // 0.1%, "scoutpoint: ori4 != 0"). The same quality bounds without the size field is a valid
+      // mesh; the grading is what is lost, and the report and the log say so.
+      graded_abandoned = aborted.what();
+      switches = make_switches(options, false);
+      logger.warning(std::string("the graded TetGen run aborted; meshing again without the size field (-") + switches +
+                  "): the tetrahedra keep the quality bounds but are not graded. " + aborted.what());
+      raw = volume_detail::run_tetgen(input, switches, options.timeout_seconds);
+    }
     tetgen_seconds = first_pass_seconds + second_stopwatch.seconds();
   } else {
     logger.info("tetrahedralizing " + std::to_string(input.triangles.size()) + " triangles with TetGen -" + switches);
@@ -425,9 +438,10 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
     report->below_dihedral_target_before = slivers.below_target_before;
     report->below_dihedral_target_after = slivers.below_target_after;
     report->sliver_points_moved = slivers.moved_point_count;
-    report->gradation = graded ? options.gradation : 0.0;
+    report->gradation = graded && graded_abandoned.empty() ? options.gradation : 0.0;
+    report->graded_run_abort = graded_abandoned;
     report->size_bands.clear();
-    if (graded && !input.point_sizes.empty()) {
+    if (graded && graded_abandoned.empty() && !input.point_sizes.empty()) {
       const auto [smallest, largest] = std::minmax_element(input.point_sizes.begin(), input.point_sizes.end());
       double sum = 0.0;
       for (double size : input.point_sizes) sum += size;

@@ -82,6 +82,16 @@ struct MetricOptions {
   // the labels or caps the line bounds: a cap of radius r loses about (4/3)·s/r of its area to a
   // chord sagitta s, so keeping small labels' areas within 1% needs a tighter line tolerance.
   double line_hausdorff = 0.0;
+  // A corner's size is at most its distance to the nearest other corner (never below h_min). The
+  // remesher keeps corners, so two corners closer than the curvature size leave a short edge
+  // between them and needles around it; sized to their distance, with the gradation spreading the
+  // size, the triangles there are made to their scale. Measured (bench/remesh_table, isotropic):
+  // unit edges at 0.1% on Nefertiti 94.0% -> 97.3%, the bunny 95.8% -> 96.5%, the MNI brain
+  // 95.9% -> 96.4%; at 0.5% Nefertiti 90.0% -> 97.6% and the bunny 93.5% -> 98.0%; with up to
+  // 2.7 times the triangles (Nefertiti at 0.5%; the femur and atrium unchanged). Corners on a label interface are left out: sized so at the frog's label
+  // junctions, its label 17 (14 mm²) gained 4.9% of area on the support, over the remesh stage's
+  // bound; without them the frog goes from 84.7% to 92.1% unit edges with every label kept.
+  bool corner_proximity = true;
   // A user metric per vertex slot (empty: none), intersected with the geometric metric;
   // see user_metric_from_solution.
   std::vector<SymmetricMatrix3> user_metric;
@@ -99,6 +109,7 @@ struct MetricReport {
   std::size_t multi_side_vertex_count = 0;   // ridge vertices with one estimate per side
   std::size_t fallback_estimate_count = 0;   // sides with too few points for the full jet
   std::size_t line_sized_vertex_count = 0;   // line vertices whose size the line's curvature reduced
+  std::size_t proximity_sized_vertex_count = 0;  // corners whose size the nearest corner reduced
   // Measured on the final (graded) metric, from the eigenvalues of each vertex's tensor: the
   // smallest and largest size over all vertices (mm), the mean of each vertex's smallest size,
   // and the anisotropy ratio largest/smallest size of a vertex (1 for isotropic fields).

@@ -106,6 +106,9 @@ struct VolumeReport {
   double surface_size_min_mm = 0.0, surface_size_mean_mm = 0.0, surface_size_max_mm = 0.0;
   std::size_t background_point_count = 0;   // points of the first run carrying the size field
   double first_pass_seconds = 0.0;          // TetGen's first run (part of tetgen_seconds)
+  // When TetGen aborted in the sized second run: its message. The mesh then comes from a run with
+  // the same quality bounds and no size field (gradation 0 above, no size bands).
+  std::string graded_run_abort;
   std::vector<SizeBand> size_bands;         // bands one mean surface size wide, innermost last
   // The sliver repair (VolumeOptions::repair_slivers): tetrahedra with a dihedral angle below
   // min_dihedral_deg before and after it, and the interior points it moved.
