@@ -98,8 +98,9 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
 // A marching-cubes organ surface, the kind issue 5's done-when is about: the MNI brain template's
 // iso-surface at 80 (largest component), smoothed, simplified and remeshed at 0.1% through the
 // pipeline. The stage itself fails on a broken promise (distance, crossings, topology, label
-// areas); the unit-mesh figures asserted are the issue's. Measured: 95.9% unit edges, mean
-// quality 0.927, 0.98 ε; the minimum quality (0.021, in the deep sulcal creases) is not asserted.
+// areas); the unit-mesh figures asserted are the issue's. Measured: 96.4% unit edges, mean
+// quality 0.928, 0.98 ε (95.9% and 0.927 before corner proximity); the minimum quality (0.020, in
+// the deep sulcal creases) is not asserted.
 TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
   const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
