@@ -4,7 +4,7 @@
 // checks measured apart from the remesher: two-sided Hausdorff to the geometric mesh, minimum
 // quality, self-intersections, per-label area change.
 // Usage: remesh_table RELATIVE_EPSILON FILE...   (images become surfaces as in simplify_table)
-// ANISOTROPIC=1 remeshes in the anisotropic metric; GEOMETRIC=0 remeshes the input as it is;
+// ANISOTROPIC=1 remeshes in the anisotropic metric; CORNER_PROXIMITY=1 bounds corner sizes (remesh.corner_proximity); GEOMETRIC=0 remeshes the input as it is;
 // SAVE=DIR writes DIR/<argument index>.mesh and .sol.
 #include <cstdio>
 #include <cstdlib>
@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
       metric_options.hausdorff_relative = relative * metric_factor;
       // As the remesh stage does: feature lines at remesh.line_tolerance (0.25) x epsilon.
       metric_options.line_hausdorff = 0.25 * relative * mesh.bounding_box_diagonal();
+      metric_options.corner_proximity = std::getenv("CORNER_PROXIMITY") && std::string(std::getenv("CORNER_PROXIMITY")) == "1";
       metric_options.anisotropic = anisotropic;
       MetricReport metric_report;
       const MetricField metric = compute_metric(mesh, metric_options, &metric_report);

@@ -154,11 +154,13 @@ const std::vector<KeyDescriptor>& table() {
        "the metric (h_B <= h_A + |AB| ln beta). 1 forces uniform sizes; a huge value leaves the field ungraded.", ""},
       {"metric", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Write metric tensors (sizes along both principal directions) instead of isotropic sizes (the smaller one).", ""},
-      {"metric", "corner_proximity", ValueType::kBool, "", true, 0, 0, {},
+      {"metric", "corner_proximity", ValueType::kBool, "", false, 0, 0, {},
        "A corner's size is at most its distance to the nearest other corner (never below h_min), so that the "
        "kept edges between close corners are unit edges and the triangles around them are made to their scale "
        "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans). Corners on label "
-       "interfaces keep their curvature sizes (refined there, small labels' areas drift on the support).", ""},
+       "interfaces keep their curvature sizes. Off by default: the added points lie on the smooth support, so "
+       "label areas grow toward the smooth surface's and can pass the 1% bound measured against the coarser "
+       "geometric mesh (the frog's label 4 at 0.5%: +1.6%).", ""},
       {"metric", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges; curvature is estimated on each side.", ""},
       {"metric", "rings", ValueType::kInteger, "", std::int64_t{2}, 1, 4, {},
@@ -187,11 +189,13 @@ const std::vector<KeyDescriptor>& table() {
        "Gradation beta (MMG's hgrad): sizes grow by at most a factor beta per unit length in the metric.", ""},
       {"remesh", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Remesh in the anisotropic metric (sizes along both principal directions) instead of the isotropic one.", ""},
-      {"remesh", "corner_proximity", ValueType::kBool, "", true, 0, 0, {},
+      {"remesh", "corner_proximity", ValueType::kBool, "", false, 0, 0, {},
        "A corner's size is at most its distance to the nearest other corner (never below h_min), so that the "
        "kept edges between close corners are unit edges and the triangles around them are made to their scale "
        "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans). Corners on label "
-       "interfaces keep their curvature sizes (refined there, small labels' areas drift on the support).", ""},
+       "interfaces keep their curvature sizes. Off by default: the added points lie on the smooth support, so "
+       "label areas grow toward the smooth surface's and can pass the 1% bound measured against the coarser "
+       "geometric mesh (the frog's label 4 at 0.5%: +1.6%).", ""},
       {"remesh", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges (MMG's ar): remeshed along their curves, "
        "with their corners kept.", ""},

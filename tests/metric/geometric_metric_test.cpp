@@ -292,7 +292,8 @@ TEST(GeometricMetric, LabelJunctionCornersKeepTheirSizes) {
   }
   SurfaceMesh strip = SurfaceMesh::from_triangles(positions, triangles, labels);
   MetricReport report;
-  const MetricField field = compute_metric(strip, {.hausdorff = 0.01, .h_min = 0.05, .h_max = 10.0, .gradation = 1e6}, &report);
+  const MetricField field =
+      compute_metric(strip, {.hausdorff = 0.01, .h_min = 0.05, .h_max = 10.0, .gradation = 1e6, .corner_proximity = true}, &report);
   std::size_t junctions = 0;
   for (std::uint32_t i = 0; i < strip.vertex_slot_count(); ++i) {
     const Vector3& p = strip.position(VertexId(i));

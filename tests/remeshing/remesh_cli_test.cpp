@@ -98,9 +98,9 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
 // A marching-cubes organ surface, the kind issue 5's done-when is about: the MNI brain template's
 // iso-surface at 80 (largest component), smoothed, simplified and remeshed at 0.1% through the
 // pipeline. The stage itself fails on a broken promise (distance, crossings, topology, label
-// areas); the unit-mesh figures asserted are the issue's. Measured: 96.4% unit edges, mean
-// quality 0.928, 0.98 ε (95.9% and 0.927 before corner proximity); the minimum quality (0.020, in
-// the deep sulcal creases) is not asserted.
+// areas); the unit-mesh figures asserted are the issue's. Measured: 95.9% unit edges, mean
+// quality 0.927, 0.98 ε (96.4% and 0.928 with remesh.corner_proximity); the minimum quality
+// (0.021, in the deep sulcal creases) is not asserted.
 TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
   const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
@@ -125,7 +125,7 @@ TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
 }
 
 // Issue 5's last promise on a marching-cubes organ, through the command line as a user chains it:
-// the brain's computational mesh at 0.1% goes into TetGen as it is. On this surface TetGen's sized
+// the brain's computational mesh at 0.1% (with corner proximity) goes into TetGen as it is. On this surface TetGen's sized
 // second run aborted when measured ("scoutpoint: ori4 != 0", TetGen 1.5's point location on an
 // exactly coplanar configuration); the volume stage then meshes again without the size field and
 // says so in the report. Either way the tetrahedra must come, with the report telling which.
@@ -136,7 +136,7 @@ TEST(RemeshCli, RealBrainComputationalMeshGoesIntoTetGen) {
   for (const std::string command :
        {"surface " + image.string() + " --threshold 80 --largest-component -o raw.ply", std::string("smooth raw.ply -o smooth.ply"),
         std::string("simplify smooth.ply -o geometric.ply --hausdorff-relative 0.001"),
-        std::string("remesh geometric.ply -o computational.mesh --hausdorff-relative 0.001")}) {
+        std::string("remesh geometric.ply -o computational.mesh --hausdorff-relative 0.001 --corner-proximity")}) {
     const CommandResult step = run_cli(command, folder.path());
     ASSERT_EQ(step.exit_code, 0) << command << "\n" << step.output;
   }
