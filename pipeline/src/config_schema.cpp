@@ -17,6 +17,18 @@ using Strings = std::vector<std::string>;
 using Integers = std::vector<std::int64_t>;
 using Reals = std::vector<double>;
 
+// The size keys the metric and remesh sections share (read by the runner's read_metric_sizes).
+constexpr const char* kHMinHelp = "Smallest size (MMG's hmin). Not given: 0.001 of the bounding-box diagonal (at most h_max).";
+constexpr const char* kHMaxHelp = "Largest size (MMG's hmax). Not given: 0.1 of the bounding-box diagonal (at least h_min).";
+constexpr const char* kHSizeHelp = "Constant user size (MMG's hsiz), intersected with the geometric metric. Not given: none.";
+constexpr const char* kCornerProximityHelp =
+    "A corner's size is at most its distance to the nearest other corner (never below h_min), so that the "
+    "kept edges between close corners are unit edges and the triangles around them are made to their scale "
+    "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans). Corners on label "
+    "interfaces keep their curvature sizes. Off by default: the added points lie on the smooth support, so "
+    "label areas grow toward the smooth surface's and can pass the 1% bound measured against the coarser "
+    "geometric mesh (the frog's label 4 at 0.5%: +1.6%).";
+
 // Defaults follow the paper (Taubin λ = 0.33, μ = −0.34) and TetGen's documented ranges; sizes
 // are millimetres because every input is converted to physical coordinates on reading.
 const std::vector<KeyDescriptor>& table() {
@@ -141,11 +153,11 @@ const std::vector<KeyDescriptor>& table() {
       {"metric", "hausdorff_relative", ValueType::kReal, "", 0.001, 1e-7, 0.5, {},
        "Tolerance as a fraction of the bounding-box diagonal (0.001 = 0.1%); used when hausdorff is not given.", ""},
       {"metric", "h_min", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       "Smallest size (MMG's hmin). Not given: 0.001 of the bounding-box diagonal (at most h_max).", ""},
+       kHMinHelp, ""},
       {"metric", "h_max", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       "Largest size (MMG's hmax). Not given: 0.1 of the bounding-box diagonal (at least h_min).", ""},
+       kHMaxHelp, ""},
       {"metric", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       "Constant user size (MMG's hsiz), intersected with the geometric metric. Not given: none.", ""},
+       kHSizeHelp, ""},
       {"metric", "size_file", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol of user sizes (type 1) or metric tensors (type 3), one per surface vertex in the surface's order, "
        "intersected with the geometric metric. Relative to the config file.", ""},
@@ -155,12 +167,7 @@ const std::vector<KeyDescriptor>& table() {
       {"metric", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Write metric tensors (sizes along both principal directions) instead of isotropic sizes (the smaller one).", ""},
       {"metric", "corner_proximity", ValueType::kBool, "", false, 0, 0, {},
-       "A corner's size is at most its distance to the nearest other corner (never below h_min), so that the "
-       "kept edges between close corners are unit edges and the triangles around them are made to their scale "
-       "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans). Corners on label "
-       "interfaces keep their curvature sizes. Off by default: the added points lie on the smooth support, so "
-       "label areas grow toward the smooth surface's and can pass the 1% bound measured against the coarser "
-       "geometric mesh (the frog's label 4 at 0.5%: +1.6%).", ""},
+       kCornerProximityHelp, ""},
       {"metric", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges; curvature is estimated on each side.", ""},
       {"metric", "rings", ValueType::kInteger, "", std::int64_t{2}, 1, 4, {},
@@ -173,11 +180,11 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "hausdorff_relative", ValueType::kReal, "", 0.001, 1e-7, 0.5, {},
        "Tolerance as a fraction of the input's bounding-box diagonal (0.001 = 0.1%); used when hausdorff is not given.", ""},
       {"remesh", "h_min", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       "Smallest size (MMG's hmin). Not given: 0.001 of the bounding-box diagonal (at most h_max).", ""},
+       kHMinHelp, ""},
       {"remesh", "h_max", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       "Largest size (MMG's hmax). Not given: 0.1 of the bounding-box diagonal (at least h_min).", ""},
+       kHMaxHelp, ""},
       {"remesh", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       "Constant user size (MMG's hsiz), intersected with the geometric metric. Not given: none.", ""},
+       kHSizeHelp, ""},
       {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input, intersected "
        "with the geometric metric (MMG's -sol). Relative to the config file.", ""},
@@ -190,12 +197,7 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Remesh in the anisotropic metric (sizes along both principal directions) instead of the isotropic one.", ""},
       {"remesh", "corner_proximity", ValueType::kBool, "", false, 0, 0, {},
-       "A corner's size is at most its distance to the nearest other corner (never below h_min), so that the "
-       "kept edges between close corners are unit edges and the triangles around them are made to their scale "
-       "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans). Corners on label "
-       "interfaces keep their curvature sizes. Off by default: the added points lie on the smooth support, so "
-       "label areas grow toward the smooth surface's and can pass the 1% bound measured against the coarser "
-       "geometric mesh (the frog's label 4 at 0.5%: +1.6%).", ""},
+       kCornerProximityHelp, ""},
       {"remesh", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges (MMG's ar): remeshed along their curves, "
        "with their corners kept.", ""},
