@@ -8,10 +8,10 @@
 #include <deque>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
+#include "anatomesh/core/triangle_grid.h"
 #include "anatomesh/features/detect_features.h"
 #include "anatomesh/metric/metric_operations.h"
 
@@ -74,8 +74,8 @@ constexpr double kRelativeTolerance = 1e-7;
 
 // Corner proximity (MetricOptions::corner_proximity): for each corner, the distance to the nearest
 // other corner, both made by ridges and boundaries alone (a corner on a label interface is left
-// out, see the option). Candidates come from a hash grid of those corners with cells of four mean
-// feature edges, within two cells: farther corners do not need looking for, the curvature sizes
+// out, see the option). Candidates come from a spatial hash of those corners with cells of four
+// mean feature edges, within two cells: farther corners do not need looking for, the curvature sizes
 // there being already smaller than the distance on every surface measured.
 bool touches_label_interface(const SurfaceMesh& mesh, VertexId v) {
   bool touches = false;
@@ -103,32 +103,23 @@ std::vector<double> corner_proximity_distances(const SurfaceMesh& mesh) {
     if ((mesh.vertex_tags(v) & kVertexCorner) && !touches_label_interface(mesh, v)) corners.push_back(i);
   }
   if (corners.size() < 2 || edge_count == 0) return result;
+  // The core's spatial hash, each corner a point-sized box in it.
   const double cell = 4.0 * edge_sum / static_cast<double>(edge_count);
-  const auto key_of = [&](const Vector3& p, int dx, int dy, int dz) {
-    const auto coordinate = [&](double x, int d) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / cell)) + d + (1 << 20)) & 0x1FFFFF;
-    };
-    return (coordinate(p.x, dx) << 42) | (coordinate(p.y, dy) << 21) | coordinate(p.z, dz);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
-  for (std::uint32_t i : corners) grid[key_of(mesh.position(VertexId(i)), 0, 0, 0)].push_back(i);
+  TriangleGrid grid(cell, slots);
+  for (std::uint32_t i : corners) {
+    const Vector3& p = mesh.position(VertexId(i));
+    grid.insert(i, p, p, p);
+  }
   const double radius = 2.0 * cell;
+  const Vector3 reach{radius, radius, radius};
   for (std::uint32_t i : corners) {
     const Vector3& p = mesh.position(VertexId(i));
     double best = std::numeric_limits<double>::infinity();
-    for (int dx = -2; dx <= 2; ++dx) {
-      for (int dy = -2; dy <= 2; ++dy) {
-        for (int dz = -2; dz <= 2; ++dz) {
-          const auto found = grid.find(key_of(p, dx, dy, dz));
-          if (found == grid.end()) continue;
-          for (std::uint32_t w : found->second) {
-            if (w == i) continue;
-            const double gap = distance(p, mesh.position(VertexId(w)));
-            if (gap <= radius) best = std::min(best, gap);
-          }
-        }
-      }
-    }
+    grid.for_each_near(p - reach, p + reach, [&](std::uint32_t w) {
+      if (w == i) return;
+      const double gap = distance(p, mesh.position(VertexId(w)));
+      if (gap <= radius) best = std::min(best, gap);
+    });
     result[i] = best;
   }
   return result;
