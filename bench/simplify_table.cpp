@@ -4,6 +4,7 @@
 // surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does).
 // MEASURE=0 in the environment skips the Hausdorff measurement (for profiling the simplifier);
 // SAVE=DIR writes each result to DIR/<argument index>.ply; DIAGNOSE=1 prints crossing triangles.
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
@@ -54,6 +55,17 @@ int main(int argc, char** argv) {
           const double q = 4.0 * std::sqrt(3.0) * 0.5 * norm(cross(b - a, c - a)) / (squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c));
           if (q >= 0.1) continue;
           ++bad;
+          {
+            std::fprintf(stderr, "bad q=%.3f", q);
+            for (int k = 0; k < 3; ++k) {
+              const Vector3 p0 = mesh.position(VertexId(v[k])), p1 = mesh.position(VertexId(v[(k + 1) % 3])),
+                            p2 = mesh.position(VertexId(v[(k + 2) % 3]));
+              const double angle = std::acos(std::clamp(dot(normalized(p1 - p0), normalized(p2 - p0)), -1.0, 1.0)) * 180.0 / M_PI;
+              std::fprintf(stderr, " | v%u tags %u angle %.2f edge-to-next %.3g tags %u", v[k], mesh.vertex_tags(VertexId(v[k])), angle,
+                           norm(p1 - p0), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), (k + 2) % 3)));
+            }
+            std::fprintf(stderr, "\n");
+          }
           int feature_vertices = 0;
           for (int k = 0; k < 3; ++k) feature_vertices += (mesh.vertex_tags(VertexId(v[k])) & (kVertexRidge | kVertexCorner | kVertexNonManifold | kVertexBoundary)) != 0;
           bad_on_features += feature_vertices >= 2;

@@ -404,6 +404,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                              {"collapses", report.collapse_count},
                              {"flips", report.flip_count},
                              {"relocations", report.relocation_count},
+                             {"ridge_merges", report.ridge_merge_count},
                              {"refusals", refusals},
                              {"features", to_json(report.features)},
                              {"input_in_metric", to_json(report.input_unit_mesh)},

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "anatomesh/core/error.h"
+#include "anatomesh/core/topology.h"
 #include "anatomesh/features/detect_features.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "test_support.h"
@@ -90,6 +91,108 @@ TEST(Features, BoundaryVerticesSlideWhenAllowed) {
   EXPECT_NEAR(grid.position(VertexId(2)).z, 0.0, 1e-12);
   EXPECT_LT(grid.position(VertexId(2)).x, 2.3);
   EXPECT_EQ(grid.position(VertexId(0)), (Vector3{0, 0, 0}));  // a corner stays
+}
+
+// An interior triangle of a flat grid whose two edges at one vertex are tagged as ridges, with all
+// three vertices on the lines: the sliver case of collapse_merges_ridge_lines.
+struct SliverBetweenRidges {
+  SurfaceMesh mesh;
+  Corner apex;  // the corner where the two ridges meet; the merge collapses the opposite edge
+};
+
+SliverBetweenRidges make_sliver_between_ridges() {
+  SliverBetweenRidges fixture{testing::make_grid(6, 6), Corner()};
+  SurfaceMesh& mesh = fixture.mesh;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) mesh.set_label(TriangleId(t), 1);
+  detect_features(mesh, {});
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count() && !fixture.apex.valid(); ++t) {
+    const auto v = mesh.triangle(TriangleId(t));
+    bool interior = true;
+    for (std::uint32_t w : v) {
+      const Vector3 p = mesh.position(VertexId(w));
+      interior = interior && p.x > 1.5 && p.x < 4.5 && p.y > 1.5 && p.y < 4.5;
+    }
+    if (interior) fixture.apex = SurfaceMesh::corner(TriangleId(t), 0);
+  }
+  const Corner c = fixture.apex;
+  // Edge apex–a is opposite prev(c), edge apex–b opposite next(c).
+  mesh.set_edge_tags(SurfaceMesh::prev(c), kEdgeRidge);
+  mesh.set_edge_tags(SurfaceMesh::next(c), kEdgeRidge);
+  for (Corner k : {c, SurfaceMesh::next(c), SurfaceMesh::prev(c)}) mesh.set_vertex_tags(mesh.vertex(k), kVertexRidge | kVertexCorner);
+  return fixture;
+}
+
+TEST(Features, SliverBetweenTwoRidgesMayMergeThem) {
+  SliverBetweenRidges fixture = make_sliver_between_ridges();
+  ASSERT_TRUE(fixture.apex.valid());
+  SurfaceMesh& mesh = fixture.mesh;
+  const Corner c = fixture.apex;
+  // The ordinary rule keeps the corner; the sliver rule lets it merge into the other line.
+  EXPECT_FALSE(collapse_keeps_features(mesh, c));
+  EXPECT_TRUE(collapse_merges_ridge_lines(mesh, c));
+  // After the merge, the survivor and the apex are fixed corners on the merged line.
+  const VertexId apex = mesh.vertex(c), survivor = mesh.vertex(SurfaceMesh::prev(c));
+  mesh.set_vertex_tags(apex, kVertexRidge);
+  collapse_edge(mesh, c);
+  EXPECT_EQ(mesh.validate(), "");
+  mark_merged_feature_vertex(mesh, apex);
+  mark_merged_feature_vertex(mesh, survivor);
+  EXPECT_TRUE(mesh.vertex_tags(apex) & kVertexCorner);
+  EXPECT_TRUE(mesh.vertex_tags(survivor) & kVertexCorner);
+  // A vertex on no line stays smooth.
+  VertexId smooth;
+  for (std::uint32_t v = 0; v < mesh.vertex_slot_count(); ++v) {
+    if (mesh.is_vertex_alive(VertexId(v)) && mesh.position(VertexId(v)) == Vector3{1, 1, 0}) smooth = VertexId(v);
+  }
+  ASSERT_TRUE(smooth.valid());
+  ASSERT_EQ(mesh.vertex_tags(smooth), 0);
+  mark_merged_feature_vertex(mesh, smooth);
+  EXPECT_EQ(mesh.vertex_tags(smooth), 0);
+}
+
+TEST(Features, RidgeMergeRefusesLabelsBoundariesAndSmoothEnds) {
+  {
+    // A label interface anywhere at the removed vertex: its line and the label areas would move.
+    SliverBetweenRidges fixture = make_sliver_between_ridges();
+    SurfaceMesh& mesh = fixture.mesh;
+    const Corner c = fixture.apex;
+    const VertexId a = mesh.vertex(SurfaceMesh::next(c));
+    bool tagged = false;
+    mesh.for_each_corner_around(a, [&](Corner around) {
+      const Corner edge = SurfaceMesh::next(around);
+      if (!tagged && SurfaceMesh::triangle_of(around) != SurfaceMesh::triangle_of(c) && mesh.edge_tags(edge) == 0) {
+        mesh.set_edge_tags(edge, kEdgeLabelInterface);
+        tagged = true;
+      }
+    });
+    ASSERT_TRUE(tagged);
+    EXPECT_FALSE(collapse_merges_ridge_lines(mesh, c));
+  }
+  {
+    // The surviving end on no line: it may have been moved off the input, so it may not become a corner.
+    SliverBetweenRidges fixture = make_sliver_between_ridges();
+    fixture.mesh.set_vertex_tags(fixture.mesh.vertex(SurfaceMesh::prev(fixture.apex)), 0);
+    EXPECT_FALSE(collapse_merges_ridge_lines(fixture.mesh, fixture.apex));
+  }
+  {
+    // A required removed vertex, or a merged edge that is a label interface.
+    SliverBetweenRidges fixture = make_sliver_between_ridges();
+    const VertexId a = fixture.mesh.vertex(SurfaceMesh::next(fixture.apex));
+    fixture.mesh.set_vertex_tags(a, kVertexRidge | kVertexCorner | kVertexRequired);
+    EXPECT_FALSE(collapse_merges_ridge_lines(fixture.mesh, fixture.apex));
+  }
+  {
+    SliverBetweenRidges fixture = make_sliver_between_ridges();
+    fixture.mesh.set_edge_tags(SurfaceMesh::next(fixture.apex), kEdgeRidge | kEdgeLabelInterface);
+    EXPECT_FALSE(collapse_merges_ridge_lines(fixture.mesh, fixture.apex));
+  }
+  {
+    // Next to the boundary: a boundary vertex never goes.
+    SurfaceMesh grid = testing::make_grid(3, 3);
+    for (std::uint32_t t = 0; t < grid.triangle_slot_count(); ++t) grid.set_label(TriangleId(t), 1);
+    detect_features(grid, {});
+    EXPECT_FALSE(collapse_merges_ridge_lines(grid, SurfaceMesh::corner(TriangleId(0), 0)));
+  }
 }
 
 }  // namespace

@@ -106,4 +106,35 @@ bool collapse_keeps_features(const SurfaceMesh& mesh, Corner c) {
   return !(edge & kFeatureEdgeTags);
 }
 
+bool collapse_merges_ridge_lines(const SurfaceMesh& mesh, Corner c) {
+  const VertexId a = mesh.vertex(M::next(c)), b = mesh.vertex(M::prev(c));
+  constexpr std::uint8_t kLineVertex = kVertexRidge | kVertexCorner;
+  constexpr std::uint8_t kFixedVertex = kVertexRequired | kVertexNonManifold | kVertexBoundary;
+  if (!(mesh.vertex_tags(a) & kLineVertex) || !(mesh.vertex_tags(b) & kLineVertex)) return false;
+  if ((mesh.vertex_tags(a) & kFixedVertex) || (mesh.vertex_tags(b) & kFixedVertex)) return false;
+  if (mesh.edge_tags(c) & static_cast<std::uint8_t>(~kEdgeRidge)) return false;
+  bool plain = true;
+  mesh.for_each_corner_around(a, [&](Corner around) {
+    // Both edges of this triangle at a: opposite next(around) and prev(around).
+    for (Corner edge : {M::next(around), M::prev(around)}) {
+      if (mesh.edge_tags(edge) & static_cast<std::uint8_t>(~kEdgeRidge)) plain = false;
+    }
+  });
+  if (!plain) return false;
+  // The edges that merge are the other two of each removed triangle: at a they were checked
+  // above; at b they must be plain too.
+  for (Corner side : {c, mesh.opposite(c)}) {
+    if (!side.valid()) return false;  // a boundary edge: excluded with the boundary vertices
+    const Corner at_b = mesh.vertex(M::next(side)) == b ? M::prev(side) : M::next(side);
+    if (mesh.edge_tags(at_b) & static_cast<std::uint8_t>(~kEdgeRidge)) return false;
+  }
+  return true;
+}
+
+void mark_merged_feature_vertex(SurfaceMesh& mesh, VertexId v) {
+  VertexId ends[1];
+  if (feature_line_neighbours(mesh, v, ends, 1) == 0) return;
+  mesh.set_vertex_tags(v, static_cast<std::uint8_t>(mesh.vertex_tags(v) | kVertexRidge | kVertexCorner));
+}
+
 }  // namespace anatomesh

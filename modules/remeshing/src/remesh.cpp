@@ -186,7 +186,7 @@ class Remesher {
     return field;
   }
 
-  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0;
+  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0;
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
@@ -594,7 +594,8 @@ class Remesher {
   }
 
   bool try_split(Corner c, double quality_floor = kSplitQualityFloor);
-  bool try_collapse(Corner c);
+  // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
+  bool try_collapse(Corner c, bool merge_ridge_lines = false);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v);
   bool try_relocate_on_line(VertexId v);
@@ -734,10 +735,10 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
 }
 
 template <class Kind>
-bool Remesher<Kind>::try_collapse(Corner c) {
+bool Remesher<Kind>::try_collapse(Corner c, bool merge_ridge_lines) {
   operation_ = 1;
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
-  if (!collapse_keeps_features(mesh_, c)) {
+  if (merge_ridge_lines ? !collapse_merges_ridge_lines(mesh_, c) : !collapse_keeps_features(mesh_, c)) {
     refuse(RemeshRefusal::kFeature);
     return false;
   }
@@ -778,8 +779,17 @@ bool Remesher<Kind>::try_collapse(Corner c) {
   if (t1.valid()) old_triangles_.push_back(t1.index());
   for (const Candidate& k : changed_) old_triangles_.push_back(k.slot);
   update_grid(old_triangles_, changed_);
+  const VertexId apex = mesh_.vertex(c), other_apex = o.valid() ? mesh_.vertex(o) : VertexId::invalid();
   collapse_edge(mesh_, c);
   ++collapses;
+  if (merge_ridge_lines) {
+    // The merged line's vertices become fixed corners; a split of a merged edge, which would
+    // need one curve through both lines, is refused by the curve walk.
+    ++ridge_merges;
+    for (VertexId v : {b, apex, other_apex}) {
+      if (v.valid()) mark_merged_feature_vertex(mesh_, v);
+    }
+  }
   return true;
 }
 
@@ -1045,6 +1055,12 @@ std::size_t Remesher<Kind>::repair_pass() {
       const Corner o = mesh_.opposite(c);
       repaired = try_collapse(c) || (o.valid() && try_collapse(o));
     }
+    // Then the collapses that merge the two ridge lines a sliver lies between.
+    for (int i = 0; i < 3 && !repaired; ++i) {
+      const Corner c = M::corner(TriangleId(t), i);
+      const Corner o = mesh_.opposite(c);
+      repaired = try_collapse(c, true) || (o.valid() && try_collapse(o, true));
+    }
     for (int i = 0; i < 3 && !repaired; ++i) {
       if (!mesh_.is_triangle_alive(TriangleId(t))) break;
       const VertexId corner_vertex = mesh_.vertex(M::corner(TriangleId(t), i));
@@ -1126,6 +1142,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   report.iterations_run = iteration;
   report.split_count = remesher.splits;
   report.collapse_count = remesher.collapses;
+  report.ridge_merge_count = remesher.ridge_merges;
   report.flip_count = remesher.flips;
   report.relocation_count = remesher.relocations;
   report.refusal_counts = remesher.refusals;

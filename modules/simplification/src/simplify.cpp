@@ -83,7 +83,7 @@ class Simplifier {
   void repair_pass(double quality_floor);
   void relocation_pass();
 
-  std::size_t collapses = 0, flips = 0, relocations = 0;
+  std::size_t collapses = 0, flips = 0, relocations = 0, ridge_merges = 0;
   std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusals{};
 
  private:
@@ -113,7 +113,8 @@ class Simplifier {
   Vector3 project_to_reference(const Vector3& p, std::uint32_t& hint) const;
   Candidate make_candidate(TriangleId t, VertexId moved, const Vector3& moved_to, VertexId replaced = VertexId::invalid()) const;
   void gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const;
-  bool try_collapse(Corner c);
+  // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
+  bool try_collapse(Corner c, bool merge_ridge_lines = false);
   bool try_flip(Corner c, double required_gain);
   void push_edges_around(VertexId v);
 
@@ -511,9 +512,9 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
   return false;
 }
 
-bool Simplifier::try_collapse(Corner c) {
+bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
-  if (!collapse_keeps_features(mesh_, c)) {
+  if (merge_ridge_lines ? !collapse_merges_ridge_lines(mesh_, c) : !collapse_keeps_features(mesh_, c)) {
     refuse(SimplifyRefusal::kFeature);
     return false;
   }
@@ -545,9 +546,16 @@ bool Simplifier::try_collapse(Corner c) {
   if (!check_self_intersection(changed_, ball_)) return false;
   commit_samples();
   update_grid(changed_, t0, t1);
+  const VertexId apex = mesh_.vertex(c), other_apex = o.valid() ? mesh_.vertex(o) : VertexId::invalid();
   collapse_edge(mesh_, c);
   ++collapses;
   ++vertex_version_[b.index()];
+  if (merge_ridge_lines) {
+    ++ridge_merges;
+    for (VertexId v : {b, apex, other_apex}) {
+      if (v.valid()) mark_merged_feature_vertex(mesh_, v);
+    }
+  }
   return true;
 }
 
@@ -639,12 +647,16 @@ void Simplifier::repair_pass(double quality_floor) {
       }
       bool repaired = false;
       for (int i = 0; i < 3 && !repaired; ++i) repaired = try_flip(M::corner(TriangleId(t), i), 1.0);
-      for (int i = 0; i < 3 && !repaired; ++i) {
-        const Corner c = M::corner(TriangleId(t), i);
-        if (try_collapse(c)) {
-          repaired = true;
-        } else if (const Corner o = mesh_.opposite(c); o.valid() && try_collapse(o)) {
-          repaired = true;
+      // Ordinary collapses first, then those that merge the two ridge lines the sliver lies
+      // between (or reroute a line onto a nearby edge), which only a sliver justifies.
+      for (bool merge : {false, true}) {
+        for (int i = 0; i < 3 && !repaired; ++i) {
+          const Corner c = M::corner(TriangleId(t), i);
+          if (try_collapse(c, merge)) {
+            repaired = true;
+          } else if (const Corner o = mesh_.opposite(c); o.valid() && try_collapse(o, merge)) {
+            repaired = true;
+          }
         }
       }
       changed_any = changed_any || repaired;
@@ -756,6 +768,7 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
   report.collapse_count = simplifier.collapses;
   report.flip_count = simplifier.flips;
   report.relocation_count = simplifier.relocations;
+  report.ridge_merge_count = simplifier.ridge_merges;
   report.refusal_counts = simplifier.refusals;
   report.seconds = stopwatch.seconds();
   logger.info("simplify: " + std::to_string(report.input_triangle_count) + " -> " + std::to_string(report.output_triangle_count) +

@@ -40,6 +40,21 @@ constexpr std::uint8_t kFeatureEdgeTags = kEdgeRidge | kEdgeBoundary | kEdgeLabe
 // a smooth vertex never collapses along a feature edge. The simplifier's and the remesher's rule.
 bool collapse_keeps_features(const SurfaceMesh& mesh, Corner c);
 
+// Whether collapsing the edge opposite c may merge two ridge lines, or reroute one onto a nearby
+// edge, to remove the sliver triangle of c: the rule for slivers that lie between two ridges
+// leaving one vertex at a very small angle (a shape no mesh keeping both lines can avoid). Both
+// ends must already be on ridges (feature vertices never move, so they are still where the
+// input had them); the removed vertex may be a corner but not required, non-manifold or on a
+// boundary, and touches no boundary, label-interface or required edge (labels and their areas
+// stay exact); the edges that merge pairwise carry only ridge tags or none. The caller bounds
+// the geometry (envelope, shapes) and afterwards calls mark_merged_feature_vertex on b and on
+// the third vertices of the two removed triangles.
+bool collapse_merges_ridge_lines(const SurfaceMesh& mesh, Corner c);
+
+// After such a merge: v becomes a fixed corner if it lies on a feature line, since its lines
+// may now end, branch or turn there.
+void mark_merged_feature_vertex(SurfaceMesh& mesh, VertexId v);
+
 // The other ends of the feature edges (ridge, boundary, interface, required) at v; writes up to
 // `capacity` of them to `out` and returns how many there are (2 on a plain line).
 int feature_line_neighbours(const SurfaceMesh& mesh, VertexId v, VertexId* out, int capacity);

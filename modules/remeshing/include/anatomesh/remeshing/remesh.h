@@ -87,6 +87,9 @@ struct RemeshReport {
   bool anisotropic = false;
   int iterations_run = 0;
   std::size_t split_count = 0, collapse_count = 0, flip_count = 0, relocation_count = 0;
+  // Repair-pass collapses that merged two ridge lines around a sliver (collapse_merges_ridge_lines);
+  // counted in collapse_count too.
+  std::size_t ridge_merge_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusal_counts{};
   FeatureReport features;
   UnitMeshReport input_unit_mesh;   // the input in its metric

@@ -45,6 +45,9 @@ struct SimplifyReport {
   std::size_t output_vertex_count = 0, output_triangle_count = 0;
   double hausdorff_mm = 0.0;  // the ε used
   std::size_t collapse_count = 0, flip_count = 0, relocation_count = 0;
+  // Collapses of the closing repair pass that merged two ridge lines around a sliver between them
+  // (collapse_merges_ridge_lines); counted in collapse_count too.
+  std::size_t ridge_merge_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusal_counts{};
   FeatureReport features;
   double seconds = 0.0;

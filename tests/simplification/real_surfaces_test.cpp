@@ -1,0 +1,61 @@
+// The geometric mesh of real scanned surfaces (../shared/data, skipped when absent), checked by
+// the verification module: within ε both ways, no crossing, and the shape promise of the
+// geometric-mesh issue (quality ≥ 0.1, no angle below 3°), which rests on the closing repair pass
+// merging the ridge lines that leave a corner at a very small angle on noisy scans.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <tuple>
+
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/simplification/simplify.h"
+#include "anatomesh/verification/hausdorff.h"
+#include "anatomesh/verification/quality.h"
+#include "anatomesh/verification/self_intersection.h"
+#include "test_support.h"
+
+namespace anatomesh {
+namespace {
+
+long euler_characteristic(const SurfaceMesh& mesh) {
+  std::size_t edges = 0;
+  for (std::uint32_t c = 0; c < 3 * mesh.triangle_slot_count(); ++c) {
+    if (!mesh.is_triangle_alive(SurfaceMesh::triangle_of(Corner(c)))) continue;
+    const Corner o = mesh.opposite(Corner(c));
+    edges += !o.valid() || o.index() > c;
+  }
+  return static_cast<long>(mesh.vertex_count()) - static_cast<long>(edges) + static_cast<long>(mesh.triangle_count());
+}
+
+class RealGeometricMesh : public ::testing::TestWithParam<std::tuple<std::string, double>> {};
+
+TEST_P(RealGeometricMesh, StaysWithinEpsilonWithoutSlivers) {
+  const auto& [name, relative] = GetParam();
+  const auto path = testing::shared_data("surfaces/" + name);
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/" << name << " is absent";
+  SurfaceMesh mesh = read_surface(path);
+  mesh.compact();
+  const SurfaceMesh input = mesh;
+  const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative});
+  EXPECT_LT(report.output_triangle_count, report.input_triangle_count / 5);
+  const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+  EXPECT_LE(measured.max_mm, 1.02 * report.hausdorff_mm);
+  const TriangleQualityReport quality = measure_triangle_quality(mesh);
+  EXPECT_GE(quality.min_quality, 0.1);
+  EXPECT_GE(quality.min_angle_deg, 3.0);
+  EXPECT_EQ(find_self_intersections(mesh, 1).intersecting_pair_count, 0u);
+  EXPECT_EQ(euler_characteristic(mesh), euler_characteristic(input));
+  EXPECT_EQ(mesh.validate(), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Scans, RealGeometricMesh,
+                         ::testing::Combine(::testing::Values("nefertiti.obj", "stanford_bunny_zipper.ply"), ::testing::Values(0.001, 0.005)),
+                         [](const auto& info) {
+                           std::string name = std::get<0>(info.param);
+                           name = name.substr(0, name.find('.'));
+                           return name + (std::get<1>(info.param) < 0.002 ? "_0_1_percent" : "_0_5_percent");
+                         });
+
+}  // namespace
+}  // namespace anatomesh
