@@ -96,7 +96,10 @@ int main(int argc, char** argv) {
                   distance.max_mm / report.hausdorff_mm, crossings.intersecting_pair_count, input_crossings, 100.0 * worst_area_change,
                   std::string(remesh_refusal_name(static_cast<RemeshRefusal>(top))).c_str(), report.refusal_counts[top],
                   (check.euler_characteristic != input_check.euler_characteristic || !check.manifold) ? " TOPOLOGY CHANGED" : "");
-      std::fprintf(stderr, "%s: Hausdorff result->input %.4g, input->result %.4g mm\n", argv[i], distance.from_first_max_mm, distance.from_second_max_mm);
+      std::fprintf(stderr, "%s: Hausdorff result->input %.4g at (%.4g %.4g %.4g), input->result %.4g mm at (%.4g %.4g %.4g)\n", argv[i],
+                   distance.from_first_max_mm, distance.from_first_worst_point.x, distance.from_first_worst_point.y,
+                   distance.from_first_worst_point.z, distance.from_second_max_mm, distance.from_second_worst_point.x,
+                   distance.from_second_worst_point.y, distance.from_second_worst_point.z);
       std::fprintf(stderr, "%s: remesh %.2f s (support %.2f s), metric %.2f s\n", argv[i], report.seconds, report.support_seconds, metric_report.seconds);
       std::fprintf(stderr, "%s: %d iterations, %zu splits %zu collapses %zu flips %zu relocations; input unit edges %.1f%%, support %.2f s, metric %.2f s\n",
                    argv[i], report.iterations_run, report.split_count, report.collapse_count, report.flip_count, report.relocation_count,

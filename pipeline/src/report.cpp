@@ -180,6 +180,8 @@ nlohmann::json to_json(const HausdorffReport& r) {
   return {{"max_mm", r.max_mm},
           {"result_to_input_max_mm", r.from_first_max_mm},
           {"input_to_result_max_mm", r.from_second_max_mm},
+          {"result_to_input_worst_point_mm", {r.from_first_worst_point.x, r.from_first_worst_point.y, r.from_first_worst_point.z}},
+          {"input_to_result_worst_point_mm", {r.from_second_worst_point.x, r.from_second_worst_point.y, r.from_second_worst_point.z}},
           {"mean_mm", r.mean_mm},
           {"samples", r.sample_count},
           {"samples_over_bound", r.samples_over_tolerance},

@@ -70,7 +70,7 @@ constexpr double kCheckMargin = 0.9;
 constexpr double kVertexPull = 0.5;
 // The input's samples (vertices, a grid inside each triangle, edges at a step of at most ε) are
 // checked with the same margin as the new triangles' grid.
-constexpr double kInputMargin = 0.9;
+constexpr double kInputMargin = 0.85;
 constexpr std::uint8_t kFixedVertexTags = kVertexCorner | kVertexRequired | kVertexNonManifold;
 constexpr std::uint8_t kLineVertexTags = kVertexRidge | kVertexBoundary;
 

@@ -57,6 +57,7 @@ std::size_t sample_count(const std::vector<Triangle>& triangles, double spacing)
 struct SideResult {
   double max_distance = 0.0, sum = 0.0;
   std::size_t count = 0, over = 0;
+  Point worst = Point(0, 0, 0);  // the sample at max_distance
 };
 
 // Samples every triangle of `from` on its barycentric grid and measures the distance to `tree`.
@@ -74,7 +75,10 @@ SideResult one_side(const std::vector<Triangle>& from, const Tree& tree, double 
               const Point p(wa * t[0].x() + wb * t[1].x() + wc * t[2].x(), wa * t[0].y() + wb * t[1].y() + wc * t[2].y(),
                             wa * t[0].z() + wb * t[1].z() + wc * t[2].z());
               const double d = std::sqrt(tree.squared_distance(p));
-              result.max_distance = std::max(result.max_distance, d);
+              if (d > result.max_distance) {
+                result.max_distance = d;
+                result.worst = p;
+              }
               result.sum += d;
               ++result.count;
               if (tolerance > 0.0 && d > tolerance) ++result.over;
@@ -84,7 +88,10 @@ SideResult one_side(const std::vector<Triangle>& from, const Tree& tree, double 
         return result;
       },
       [](SideResult x, const SideResult& y) {
-        x.max_distance = std::max(x.max_distance, y.max_distance);
+        if (y.max_distance > x.max_distance) {
+          x.max_distance = y.max_distance;
+          x.worst = y.worst;
+        }
         x.sum += y.sum;
         x.count += y.count;
         x.over += y.over;
@@ -125,6 +132,8 @@ HausdorffReport measure_hausdorff(const SurfaceMesh& first, const SurfaceMesh& s
   HausdorffReport report;
   report.from_first_max_mm = forward.max_distance;
   report.from_second_max_mm = backward.max_distance;
+  report.from_first_worst_point = {forward.worst.x(), forward.worst.y(), forward.worst.z()};
+  report.from_second_worst_point = {backward.worst.x(), backward.worst.y(), backward.worst.z()};
   report.max_mm = std::max(forward.max_distance, backward.max_distance);
   report.sample_count = forward.count + backward.count;
   report.mean_mm = (forward.sum + backward.sum) / static_cast<double>(report.sample_count);

@@ -25,6 +25,9 @@ struct HausdorffReport {
   double max_mm = 0.0;              // max of both one-sided distances
   double from_first_max_mm = 0.0;   // sup over the first surface of the distance to the second
   double from_second_max_mm = 0.0;  // and the other way
+  // Where each one-sided maximum was measured (a sample of the first / second surface, mm): where
+  // the bound is tightest, or broken.
+  Vector3 from_first_worst_point, from_second_worst_point;
   double mean_mm = 0.0;             // over all samples of both sides
   std::size_t sample_count = 0;
   std::size_t samples_over_tolerance = 0;
