@@ -97,11 +97,15 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
 
 // A marching-cubes organ surface, the kind issue 5's done-when is about: the MNI brain template's
 // iso-surface at 80 (largest component), smoothed, simplified and remeshed at 0.1% through the
-// pipeline. The stage itself fails on a broken promise (distance, crossings, topology, label
-// areas); the unit-mesh figures asserted are the issue's. Measured: 95.9% unit edges, mean
-// quality 0.927, 0.98 ε (96.4% and 0.928 with remesh.corner_proximity); the minimum quality
-// (0.021, in the deep sulcal creases) is not asserted.
-TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
+// pipeline, isotropic and anisotropic. The stage itself fails on a broken promise (distance,
+// crossings, topology, label areas); the unit-mesh figures asserted are the issue's (isotropic).
+// Measured isotropic: 95.8% unit edges, mean quality 0.926, 0.93 ε; anisotropic: 94.9%, 0.900,
+// 0.93 ε (it measured 1.03 ε before the remesher checked the input's samples at 0.85 ε instead
+// of 0.9 ε). The minimum quality (0.02-0.04, in the deep sulcal creases) is not asserted.
+class RealBrain : public ::testing::TestWithParam<bool> {};
+
+TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
+  const bool anisotropic = GetParam();
   const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
@@ -109,20 +113,25 @@ TEST(RemeshStage, RealBrainIsoSurfaceBecomesAUnitMesh) {
                            "name: brain\ninput: " + image.string() +
                                "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
                                "surface: {threshold: 80, largest_component: true}\n"
-                               "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
+                               "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001, anisotropic: " +
+                               std::string(anisotropic ? "true" : "false") + "}\n");
   const CommandResult result = run_cli("run case.yaml", folder.path());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "brain" / "report.json"));
   const auto& stage = report["stages"].back();
   ASSERT_EQ(stage["stage"], "remesh");
   EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  EXPECT_EQ(stage["remeshing"]["anisotropic"].get<bool>(), anisotropic);
   const auto& unit = stage["remeshing"]["output_in_metric"];
-  EXPECT_GE(unit["fraction_unit_edges"].get<double>(), 0.95);
-  EXPECT_GE(unit["mean_quality"].get<double>(), 0.9);
-  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), 1.02 * stage["hausdorff"]["bound_mm"].get<double>());
+  EXPECT_GE(unit["fraction_unit_edges"].get<double>(), anisotropic ? 0.94 : 0.95);
+  EXPECT_GE(unit["mean_quality"].get<double>(), anisotropic ? 0.88 : 0.9);
+  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), stage["hausdorff"]["bound_mm"].get<double>());
   EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
   EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
 }
+
+INSTANTIATE_TEST_SUITE_P(Metrics, RealBrain, ::testing::Bool(),
+                         [](const auto& info) { return std::string(info.param ? "anisotropic" : "isotropic"); });
 
 // Issue 5's last promise on a marching-cubes organ, through the command line as a user chains it:
 // the brain's computational mesh at 0.1% (with corner proximity) goes into TetGen as it is. On this surface TetGen's sized

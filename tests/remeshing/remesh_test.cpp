@@ -3,6 +3,8 @@
 // self-intersection test, topology, per-label area), never by the remesher's own bookkeeping.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <map>
 
 #include "../metric/analytic_surfaces.h"
@@ -233,6 +235,35 @@ TEST_P(RealFemur, GeometricMeshBecomesAUnitMeshThatTetGenFills) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tolerances, RealFemur, ::testing::Values(0.001, 0.005));
+
+// A noisy scan whose ridges at 45° branch and end everywhere: pairs of ridges leave one corner
+// at 1-4°, and the triangles between them were the unit mesh's worst (0.028 at 0.1%). The repair
+// pass merges such lines (collapse_merges_ridge_lines). Measured at 0.1%: min quality 0.224
+// after 32 ridge merges; at 0.5%: 0.204 after 44.
+class RealNefertiti : public ::testing::TestWithParam<double> {};
+
+TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
+  const auto path = testing::shared_data("surfaces/nefertiti.obj");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/nefertiti.obj is absent";
+  const double relative = GetParam();
+  SurfaceMesh mesh = read_surface(path);
+  simplify(mesh, {.hausdorff_relative = relative});
+  mesh.compact();
+  const SurfaceMesh input = mesh;
+  const double epsilon = relative * mesh.bounding_box_diagonal();
+  MetricOptions metric_options;
+  metric_options.hausdorff = 0.5 * epsilon;
+  RemeshReport report;
+  remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
+  std::cout << "nefertiti at " << relative << ": " << report.ridge_merge_count << " ridge merges, min quality "
+            << report.output_unit_mesh.min_quality << "\n";
+  EXPECT_GT(report.ridge_merge_count, 0u);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.2);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.87);
+  expect_promises_kept(input, mesh, epsilon);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tolerances, RealNefertiti, ::testing::Values(0.001, 0.005));
 
 }  // namespace
 }  // namespace anatomesh
