@@ -751,13 +751,22 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
   report.input_triangle_count = mesh.triangle_count();
   report.hausdorff_mm = epsilon;
   report.features = detect_features(mesh, {.ridge_angle_deg = options.ridge_angle_deg});
+  const Stopwatch setup_watch;
   Simplifier simplifier(mesh, options, epsilon);
+  logger.debug("simplify: setup " + std::to_string(setup_watch.seconds()) + " s");
   for (int pass = 0; pass < options.passes; ++pass) {
     const std::size_t before = simplifier.collapses + simplifier.flips + simplifier.relocations;
+    Stopwatch watch;
     simplifier.collapse_pass();
+    const double collapse_seconds = watch.seconds();
+    watch = Stopwatch();
     simplifier.flip_pass();
+    const double flip_seconds = watch.seconds();
+    watch = Stopwatch();
     simplifier.relocation_pass();
-    logger.debug("simplify: pass " + std::to_string(pass + 1) + ", " + std::to_string(mesh.triangle_count()) + " triangles");
+    logger.debug("simplify: pass " + std::to_string(pass + 1) + ", " + std::to_string(mesh.triangle_count()) + " triangles; collapse " +
+                 std::to_string(collapse_seconds) + " s, flip " + std::to_string(flip_seconds) + " s, relocation " +
+                 std::to_string(watch.seconds()) + " s");
     if (simplifier.collapses + simplifier.flips + simplifier.relocations == before) break;
   }
   // The quality the geometric-mesh issue asks of every triangle: 4√3·area/Σl² ≥ 0.1.
