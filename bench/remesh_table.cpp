@@ -52,7 +52,10 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     try {
       SurfaceMesh mesh = bench::read_bench_surface(argv[i]);
-      if (geometric) simplify(mesh, {.hausdorff_relative = relative});
+      // SIMPLIFY_NORMAL_ANGLE: the geometric mesh's θ (default the simplifier's).
+      SimplifyOptions simplify_options{.hausdorff_relative = relative};
+      if (const char* angle = std::getenv("SIMPLIFY_NORMAL_ANGLE")) simplify_options.normal_angle_deg = std::atof(angle);
+      if (geometric) simplify(mesh, simplify_options);
       mesh.compact();
       const SurfaceMesh input = mesh;
       const SurfaceCheckReport input_check = check_surface(input);
