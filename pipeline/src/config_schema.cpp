@@ -24,10 +24,11 @@ constexpr const char* kHSizeHelp = "Constant user size (MMG's hsiz), intersected
 constexpr const char* kCornerProximityHelp =
     "A corner's size is at most its distance to the nearest other corner (never below h_min), so that the "
     "kept edges between close corners are unit edges and the triangles around them are made to their scale "
-    "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans). Corners on label "
-    "interfaces keep their curvature sizes. Off by default: the added points lie on the smooth support, so "
-    "label areas grow toward the smooth surface's and can pass the 1% bound measured against the coarser "
-    "geometric mesh (the frog's label 4 at 0.5%: +1.6%).";
+    "instead of needles; more triangles where corners crowd (carved reliefs, noisy scans, marching-cubes "
+    "organs: the frog's liver at 0.5% goes from 88.8% to 96.6% unit edges). Corners on label interfaces keep "
+    "their curvature sizes. The added points lie on the smooth support, so label areas grow toward the smooth "
+    "surface's and can pass the 1% bound measured against the coarser geometric mesh (the frog's label 4 at "
+    "0.5%: +1.6%): the remesh stage then meshes again without it and reports corner_proximity_fallback.";
 
 // Defaults follow the paper (Taubin λ = 0.33, μ = −0.34) and TetGen's documented ranges; sizes
 // are millimetres because every input is converted to physical coordinates on reading.
@@ -166,7 +167,7 @@ const std::vector<KeyDescriptor>& table() {
        "the metric (h_B <= h_A + |AB| ln beta). 1 forces uniform sizes; a huge value leaves the field ungraded.", ""},
       {"metric", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Write metric tensors (sizes along both principal directions) instead of isotropic sizes (the smaller one).", ""},
-      {"metric", "corner_proximity", ValueType::kBool, "", false, 0, 0, {},
+      {"metric", "corner_proximity", ValueType::kBool, "", true, 0, 0, {},
        kCornerProximityHelp, ""},
       {"metric", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges; curvature is estimated on each side.", ""},
@@ -196,7 +197,7 @@ const std::vector<KeyDescriptor>& table() {
        "Gradation beta (MMG's hgrad): sizes grow by at most a factor beta per unit length in the metric.", ""},
       {"remesh", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Remesh in the anisotropic metric (sizes along both principal directions) instead of the isotropic one.", ""},
-      {"remesh", "corner_proximity", ValueType::kBool, "", false, 0, 0, {},
+      {"remesh", "corner_proximity", ValueType::kBool, "", true, 0, 0, {},
        kCornerProximityHelp, ""},
       {"remesh", "ridge_angle_deg", ValueType::kReal, "deg", 45.0, 1.0, 179.0, {},
        "Edges whose triangles' normals differ by more than this are ridges (MMG's ar): remeshed along their curves, "

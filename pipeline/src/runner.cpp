@@ -376,62 +376,83 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   read_metric_sizes(config, "remesh", metric);
   metric.line_hausdorff = config.get_real("remesh.line_tolerance") * epsilon;
   metric.user_metric = read_user_metric(config, "remesh.metric_file", surface.vertex_slot_count());
-  MetricReport metric_report;
-  const MetricField field = compute_metric(surface, metric, &metric_report, logger);
-  RemeshReport report;
-  MetricField result = remesh(surface, field, options, &report, logger);
 
-  nlohmann::json refusals;
-  for (std::size_t r = 0; r < report.refusal_counts.size(); ++r) {
-    refusals[std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r)))] = report.refusal_counts[r];
-  }
-  stage_json["remeshing"] = {{"input_vertices", report.input_vertex_count},
-                             {"input_triangles", report.input_triangle_count},
-                             {"output_vertices", report.output_vertex_count},
-                             {"output_triangles", report.output_triangle_count},
-                             {"hausdorff_mm", report.hausdorff_mm},
-                             {"metric_hausdorff_mm", metric_report.hausdorff_mm},
-                             {"line_hausdorff_mm", metric.line_hausdorff},
-                             {"line_sized_vertices", metric_report.line_sized_vertex_count},
-                             {"corner_proximity", metric.corner_proximity},
-                             {"proximity_sized_vertices", metric_report.proximity_sized_vertex_count},
-                             {"h_min_mm", metric_report.h_min_mm},
-                             {"h_max_mm", metric_report.h_max_mm},
-                             {"gradation", metric_report.gradation},
-                             {"anisotropic", report.anisotropic},
-                             {"iterations", report.iterations_run},
-                             {"splits", report.split_count},
-                             {"collapses", report.collapse_count},
-                             {"flips", report.flip_count},
-                             {"relocations", report.relocation_count},
-                             {"ridge_merges", report.ridge_merge_count},
-                             {"refusals", refusals},
-                             {"features", to_json(report.features)},
-                             {"input_in_metric", to_json(report.input_unit_mesh)},
-                             {"output_in_metric", to_json(report.output_unit_mesh)},
-                             {"metric_seconds", metric_report.seconds},
-                             {"support_seconds", report.support_seconds},
-                             {"seconds", report.seconds}};
-  stage_json["checks"] = surface_checks_json(surface);
-  stage_json["quality"] = to_json(measure_triangle_quality(surface));
-  // The promises, measured apart from the remesher.
-  const HausdorffReport distance = measure_hausdorff(surface, input, {.tolerance_mm = epsilon});
-  stage_json["hausdorff"] = to_json(distance);
-  stage_json["hausdorff"]["bound_mm"] = epsilon;
-  std::string broken = broken_surface_promises(distance, epsilon, input_checks, stage_json["checks"]);
-  const auto areas_before = area_per_label(input), areas_after = area_per_label(surface);
-  nlohmann::json label_areas = nlohmann::json::array();
-  for (const auto& [label, area] : areas_before) {
-    const double after = areas_after.count(label) ? areas_after.at(label) : 0.0;
-    const double change = area > 0.0 ? after / area - 1.0 : 0.0;
-    label_areas.push_back({{"label", label}, {"input_mm2", area}, {"output_mm2", after}, {"change", change}});
-    // 1% of the area, or ε² for a label so small (under 100 ε²) that moving its outline by the
-    // allowed ε alone changes it by more (the frog's label 29: 1.9 mm² at ε = 0.67 mm).
-    if (std::abs(after - area) > std::max(0.01 * area, epsilon * epsilon)) {
-      broken += " label " + std::to_string(label) + " area changed by " + std::to_string(100.0 * change) + "%;";
+  // One attempt: metric, remesher, and the promises measured apart from the remesher; returns
+  // what it broke, split into the label areas and the rest.
+  MetricField result;
+  std::string broken, broken_areas;
+  const nlohmann::json incoming = stage_json;  // what the caller put there (caps, the stage's name)
+  const auto attempt = [&] {
+    surface = input;
+    stage_json = incoming;
+    MetricReport metric_report;
+    const MetricField field = compute_metric(surface, metric, &metric_report, logger);
+    RemeshReport report;
+    result = remesh(surface, field, options, &report, logger);
+    nlohmann::json refusals;
+    for (std::size_t r = 0; r < report.refusal_counts.size(); ++r) {
+      refusals[std::string(remesh_refusal_name(static_cast<RemeshRefusal>(r)))] = report.refusal_counts[r];
     }
+    stage_json["remeshing"] = {{"input_vertices", report.input_vertex_count},
+                               {"input_triangles", report.input_triangle_count},
+                               {"output_vertices", report.output_vertex_count},
+                               {"output_triangles", report.output_triangle_count},
+                               {"hausdorff_mm", report.hausdorff_mm},
+                               {"metric_hausdorff_mm", metric_report.hausdorff_mm},
+                               {"line_hausdorff_mm", metric.line_hausdorff},
+                               {"line_sized_vertices", metric_report.line_sized_vertex_count},
+                               {"corner_proximity", metric.corner_proximity},
+                               {"proximity_sized_vertices", metric_report.proximity_sized_vertex_count},
+                               {"h_min_mm", metric_report.h_min_mm},
+                               {"h_max_mm", metric_report.h_max_mm},
+                               {"gradation", metric_report.gradation},
+                               {"anisotropic", report.anisotropic},
+                               {"iterations", report.iterations_run},
+                               {"splits", report.split_count},
+                               {"collapses", report.collapse_count},
+                               {"flips", report.flip_count},
+                               {"relocations", report.relocation_count},
+                               {"ridge_merges", report.ridge_merge_count},
+                               {"refusals", refusals},
+                               {"features", to_json(report.features)},
+                               {"input_in_metric", to_json(report.input_unit_mesh)},
+                               {"output_in_metric", to_json(report.output_unit_mesh)},
+                               {"metric_seconds", metric_report.seconds},
+                               {"support_seconds", report.support_seconds},
+                               {"seconds", report.seconds}};
+    stage_json["checks"] = surface_checks_json(surface);
+    stage_json["quality"] = to_json(measure_triangle_quality(surface));
+    const HausdorffReport distance = measure_hausdorff(surface, input, {.tolerance_mm = epsilon});
+    stage_json["hausdorff"] = to_json(distance);
+    stage_json["hausdorff"]["bound_mm"] = epsilon;
+    broken = broken_surface_promises(distance, epsilon, input_checks, stage_json["checks"]);
+    broken_areas.clear();
+    const auto areas_before = area_per_label(input), areas_after = area_per_label(surface);
+    nlohmann::json label_areas = nlohmann::json::array();
+    for (const auto& [label, area] : areas_before) {
+      const double after = areas_after.count(label) ? areas_after.at(label) : 0.0;
+      const double change = area > 0.0 ? after / area - 1.0 : 0.0;
+      label_areas.push_back({{"label", label}, {"input_mm2", area}, {"output_mm2", after}, {"change", change}});
+      // 1% of the area, or ε² for a label so small (under 100 ε²) that moving its outline by the
+      // allowed ε alone changes it by more (the frog's label 29: 1.9 mm² at ε = 0.67 mm).
+      if (std::abs(after - area) > std::max(0.01 * area, epsilon * epsilon)) {
+        broken_areas += " label " + std::to_string(label) + " area changed by " + std::to_string(100.0 * change) + "%;";
+      }
+    }
+    stage_json["label_areas"] = label_areas;
+  };
+  attempt();
+  if (metric.corner_proximity && broken.empty() && !broken_areas.empty()) {
+    // Corner proximity adds points on the smooth support, whose label areas are the smooth
+    // surface's and can pass the bound measured against the chordal geometric mesh (the frog's
+    // label 4 at 0.5%): mesh again without it, and say so.
+    const std::string reason = "with corner proximity" + broken_areas;
+    logger.warning("remesh: " + reason + " meshing again without corner proximity");
+    metric.corner_proximity = false;
+    attempt();
+    stage_json["corner_proximity_fallback"] = reason;
   }
-  stage_json["label_areas"] = label_areas;
+  broken += broken_areas;
   stage_json["promises_kept"] = broken.empty();
   if (!broken.empty()) throw StageFailure("remesh: the computational mesh breaks its promises:" + broken, stage_json);
   return result;

@@ -133,6 +133,31 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
 INSTANTIATE_TEST_SUITE_P(Metrics, RealBrain, ::testing::Bool(),
                          [](const auto& info) { return std::string(info.param ? "anisotropic" : "isotropic"); });
 
+// Corner proximity is on by default; where the points it adds on the smooth support grow a label's
+// area past the stage's 1% bound (the frog's label 4 at 0.5%: +1.57% against the chordal geometric
+// mesh), the stage meshes again without it, says so and keeps its promises. Measured: 653k
+// triangles at 91.9% unit edges refused, then 392k at 79.8% kept; about 2.5 minutes in all.
+TEST(RemeshStage, FrogFallsBackWithoutCornerProximityWhenALabelAreaGrows) {
+  const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
+  if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  testing::write_text_file(folder / "case.yaml",
+                           "name: frog\ninput: " + image.string() +
+                               "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
+                               "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
+  const CommandResult result = run_cli("run case.yaml", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("meshing again without corner proximity"), std::string::npos) << result.output;
+  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "frog" / "report.json"));
+  const auto& stage = report["stages"].back();
+  ASSERT_EQ(stage["stage"], "remesh");
+  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  ASSERT_TRUE(stage.contains("corner_proximity_fallback"));
+  EXPECT_NE(stage["corner_proximity_fallback"].get<std::string>().find("label 4 area"), std::string::npos);
+  EXPECT_FALSE(stage["remeshing"]["corner_proximity"].get<bool>());
+  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
+}
+
 // Issue 5's last promise on a marching-cubes organ, through the command line as a user chains it:
 // the brain's computational mesh at 0.1% (with corner proximity) goes into TetGen as it is. On this surface TetGen's sized
 // second run aborted when measured ("scoutpoint: ori4 != 0", TetGen 1.5's point location on an
