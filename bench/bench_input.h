@@ -3,8 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
 #include <string>
 
+#include "anatomesh/core/logger.h"
 #include "anatomesh/core/surface_mesh.h"
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/image_io/image_io.h"
@@ -12,6 +16,14 @@
 #include "anatomesh/smoothing/taubin_smoothing.h"
 
 namespace anatomesh::bench {
+
+// The library's log on stderr when VERBOSE is set in the environment (the benches print tables).
+class StderrLogger final : public Logger {
+ public:
+  void log(LogLevel, std::string_view message) const override {
+    if (std::getenv("VERBOSE")) std::fprintf(stderr, "%.*s\n", static_cast<int>(message.size()), message.data());
+  }
+};
 
 inline SurfaceMesh read_bench_surface(const std::string& name) {
   const bool image = name.ends_with(".mhd") || name.ends_with(".mha") || name.ends_with(".nii") || name.ends_with(".nii.gz") ||

@@ -27,17 +27,6 @@
 #include "anatomesh/verification/self_intersection.h"
 #include "anatomesh/verification/surface_check.h"
 
-namespace {
-
-class StderrLogger final : public anatomesh::Logger {
- public:
-  void log(anatomesh::LogLevel, std::string_view message) const override {
-    if (std::getenv("VERBOSE")) std::fprintf(stderr, "%.*s\n", static_cast<int>(message.size()), message.data());
-  }
-};
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace anatomesh;
   if (argc < 3) {
@@ -71,7 +60,7 @@ int main(int argc, char** argv) {
       MetricReport metric_report;
       const MetricField metric = compute_metric(mesh, metric_options, &metric_report);
       RemeshReport report;
-      const MetricField result = remesh(mesh, metric, {.hausdorff_relative = relative, .normal_angle_deg = std::getenv("NORMAL_ANGLE") ? std::atof(std::getenv("NORMAL_ANGLE")) : 45.0}, &report, StderrLogger());
+      const MetricField result = remesh(mesh, metric, {.hausdorff_relative = relative, .normal_angle_deg = std::getenv("NORMAL_ANGLE") ? std::atof(std::getenv("NORMAL_ANGLE")) : 45.0}, &report, bench::StderrLogger());
       const double seconds = watch.seconds();
       const HausdorffReport distance = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
       const SelfIntersectionReport crossings = find_self_intersections(mesh, 10);

@@ -3,7 +3,8 @@
 // Usage: simplify_table RELATIVE_EPSILON FILE...   (an image FILE is first turned into the
 // surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does).
 // MEASURE=0 in the environment skips the Hausdorff measurement (for profiling the simplifier);
-// SAVE=DIR writes each result to DIR/<argument index>.ply; DIAGNOSE=1 prints crossing triangles.
+// SAVE=DIR writes each result to DIR/<argument index>.ply; DIAGNOSE=1 prints crossing and sliver
+// triangles; VERBOSE=1 prints the simplifier's log (its per-pass times among it).
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
@@ -20,18 +21,6 @@
 #include "anatomesh/verification/quality.h"
 #include "anatomesh/verification/self_intersection.h"
 
-namespace {
-
-// VERBOSE=1 prints the simplifier's log (its per-pass times among it).
-class StderrLogger final : public anatomesh::Logger {
- public:
-  void log(anatomesh::LogLevel, std::string_view message) const override {
-    if (std::getenv("VERBOSE")) std::fprintf(stderr, "%.*s\n", static_cast<int>(message.size()), message.data());
-  }
-};
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace anatomesh;
   if (argc < 3) {
@@ -47,7 +36,7 @@ int main(int argc, char** argv) {
       const SurfaceMesh input = mesh;
       const auto np = mesh.vertex_count(), ne = mesh.triangle_count();
       const int passes = std::getenv("PASSES") ? std::atoi(std::getenv("PASSES")) : 4;
-      const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative, .passes = passes}, StderrLogger());
+      const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative, .passes = passes}, bench::StderrLogger());
       std::size_t top = 0;
       for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
         if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;

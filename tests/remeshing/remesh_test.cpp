@@ -206,6 +206,21 @@ TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
   testing::expect_error([&] { measure_unit_mesh(triangle, uniform_metric(testing::make_cube(), 1.0)); }, {"8 tensors for 3 vertex slots"});
 }
 
+// The chain the remesh stage runs, in the library: the geometric mesh of `path` at `relative`
+// (returned in `input`), its geometric metric for ε/2, the unit mesh at ε (in `mesh`).
+RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double relative, SurfaceMesh& input, SurfaceMesh& mesh) {
+  mesh = read_surface(path);
+  simplify(mesh, {.hausdorff_relative = relative});
+  mesh.compact();
+  input = mesh;
+  const double epsilon = relative * mesh.bounding_box_diagonal();
+  MetricOptions metric_options;
+  metric_options.hausdorff = 0.5 * epsilon;
+  RemeshReport report;
+  remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
+  return report;
+}
+
 // A real scan: the geometric mesh of the femur at 0.1% and 0.5% of its diagonal, remeshed for its
 // metric, then tetrahedralized with the pre-flight checks on and no repair of any kind.
 class RealFemur : public ::testing::TestWithParam<double> {};
@@ -214,15 +229,9 @@ TEST_P(RealFemur, GeometricMeshBecomesAUnitMeshThatTetGenFills) {
   const auto path = testing::shared_data("surfaces/jigsaw_femur.stl");
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not here";
   const double relative = GetParam();
-  SurfaceMesh mesh = read_surface(path);
-  simplify(mesh, {.hausdorff_relative = relative});
-  mesh.compact();
-  const SurfaceMesh input = mesh;
-  const double epsilon = relative * mesh.bounding_box_diagonal();
-  MetricOptions metric_options;
-  metric_options.hausdorff = 0.5 * epsilon;
-  RemeshReport report;
-  remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
+  SurfaceMesh input, mesh;
+  const RemeshReport report = remesh_geometric_mesh(path, relative, input, mesh);
+  const double epsilon = report.hausdorff_mm;
   EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
   EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
@@ -246,15 +255,9 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
   const auto path = testing::shared_data("surfaces/nefertiti.obj");
   if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/nefertiti.obj is absent";
   const double relative = GetParam();
-  SurfaceMesh mesh = read_surface(path);
-  simplify(mesh, {.hausdorff_relative = relative});
-  mesh.compact();
-  const SurfaceMesh input = mesh;
-  const double epsilon = relative * mesh.bounding_box_diagonal();
-  MetricOptions metric_options;
-  metric_options.hausdorff = 0.5 * epsilon;
-  RemeshReport report;
-  remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
+  SurfaceMesh input, mesh;
+  const RemeshReport report = remesh_geometric_mesh(path, relative, input, mesh);
+  const double epsilon = report.hausdorff_mm;
   std::cout << "nefertiti at " << relative << ": " << report.ridge_merge_count << " ridge merges, min quality "
             << report.output_unit_mesh.min_quality << "\n";
   EXPECT_GT(report.ridge_merge_count, 0u);
