@@ -247,8 +247,9 @@ INSTANTIATE_TEST_SUITE_P(Tolerances, RealFemur, ::testing::Values(0.001, 0.005))
 
 // A noisy scan whose ridges at 45° branch and end everywhere: pairs of ridges leave one corner
 // at 1-4°, and the triangles between them were the unit mesh's worst (0.028 at 0.1%). The repair
-// pass merges such lines (collapse_merges_ridge_lines). Measured at 0.1%: min quality 0.224
-// after 32 ridge merges; at 0.5%: 0.204 after 44.
+// pass merges such lines (collapse_merges_ridge_lines), and folds caps leaning on a ridge onto it
+// (the ridge edge flipped away, the obtuse vertex moved onto the ridge's curve). Measured at
+// 0.1%: min quality 0.224 after 31 ridge merges and 2 cap folds; at 0.5%: 0.204 after 44 and 1.
 class RealNefertiti : public ::testing::TestWithParam<double> {};
 
 TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
@@ -258,9 +259,10 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
   SurfaceMesh input, mesh;
   const RemeshReport report = remesh_geometric_mesh(path, relative, input, mesh);
   const double epsilon = report.hausdorff_mm;
-  std::cout << "nefertiti at " << relative << ": " << report.ridge_merge_count << " ridge merges, min quality "
-            << report.output_unit_mesh.min_quality << "\n";
+  std::cout << "nefertiti at " << relative << ": " << report.ridge_merge_count << " ridge merges, " << report.cap_fold_count
+            << " caps folded, min quality " << report.output_unit_mesh.min_quality << "\n";
   EXPECT_GT(report.ridge_merge_count, 0u);
+  EXPECT_GT(report.cap_fold_count, 0u);
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.2);
   EXPECT_GE(report.output_unit_mesh.mean_quality, 0.87);
   expect_promises_kept(input, mesh, epsilon);

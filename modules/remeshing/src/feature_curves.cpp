@@ -83,7 +83,7 @@ bool FeatureCurves::walk(VertexId at, Corner previous, const CurveLocation& to, 
   return false;
 }
 
-bool FeatureCurves::midpoint(const CurveLocation& from, const CurveLocation& to, CurveLocation& middle, int max_edges) {
+bool FeatureCurves::point_along(const CurveLocation& from, const CurveLocation& to, double fraction, CurveLocation& middle, int max_edges) {
   best_.clear();
   double best_length = std::numeric_limits<double>::infinity();
   const auto consider = [&] {
@@ -123,7 +123,7 @@ bool FeatureCurves::midpoint(const CurveLocation& from, const CurveLocation& to,
     }
   }
   if (best_.empty() || !(best_length > 0.0)) return false;
-  double remaining = 0.5 * best_length;
+  double remaining = fraction * best_length;
   for (const Segment& s : best_) {
     if (remaining <= s.length || &s == &best_.back()) {
       const double fraction = s.length > 0.0 ? std::min(1.0, remaining / s.length) : 0.0;

@@ -29,7 +29,11 @@ class FeatureCurves {
   // The middle of the path along the feature lines from `from` to `to` (the shorter one when
   // both directions arrive), walking through vertices with exactly two feature edges that are not
   // corners. False when no path of at most `max_edges` edges joins them.
-  bool midpoint(const CurveLocation& from, const CurveLocation& to, CurveLocation& middle, int max_edges = 4096);
+  bool midpoint(const CurveLocation& from, const CurveLocation& to, CurveLocation& middle, int max_edges = 4096) {
+    return point_along(from, to, 0.5, middle, max_edges);
+  }
+  // The point at `fraction` (0 at `from`, 1 at `to`) of the length of that path.
+  bool point_along(const CurveLocation& from, const CurveLocation& to, double fraction, CurveLocation& point, int max_edges = 4096);
 
   // The reference triangle next to a location, a start for closest-point searches.
   TriangleId triangle_near(const CurveLocation& location) const;

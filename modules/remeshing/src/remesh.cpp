@@ -186,7 +186,7 @@ class Remesher {
     return field;
   }
 
-  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0;
+  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0;
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
@@ -596,6 +596,10 @@ class Remesher {
   bool try_split(Corner c, double quality_floor = kSplitQualityFloor);
   // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
   bool try_collapse(Corner c, bool merge_ridge_lines = false);
+  // A cap whose long edge is a ridge between two line vertices, its obtuse smooth vertex nearly on
+  // that edge: the edge is flipped away and the vertex moved onto the line's curve at its foot,
+  // where it joins the line (the two cap edges become the ridge). Repair pass only.
+  bool try_fold_cap_onto_line(TriangleId t);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v);
   bool try_relocate_on_line(VertexId v);
@@ -790,6 +794,85 @@ bool Remesher<Kind>::try_collapse(Corner c, bool merge_ridge_lines) {
       if (v.valid()) mark_merged_feature_vertex(mesh_, v);
     }
   }
+  return true;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
+  operation_ = 2;
+  // The obtuse corner (beyond 120°), opposite the long edge.
+  int obtuse = -1;
+  for (int i = 0; i < 3; ++i) {
+    const Corner k = M::corner(t, i);
+    const Vector3 p = mesh_.position(mesh_.vertex(k));
+    const Vector3 u = mesh_.position(mesh_.vertex(M::next(k))) - p, w = mesh_.position(mesh_.vertex(M::prev(k))) - p;
+    if (dot(u, w) < -0.5 * norm(u) * norm(w)) obtuse = i;
+  }
+  if (obtuse < 0) return false;
+  const Corner c = M::corner(t, obtuse);
+  const Corner o = mesh_.opposite(c);
+  // A ridge only: across a label interface the flip would move the labels; required edges stay.
+  if (!o.valid() || mesh_.edge_tags(c) != kEdgeRidge || mesh_.label(t) != mesh_.label(M::triangle_of(o))) return false;
+  const VertexId x0 = mesh_.vertex(c), x1 = mesh_.vertex(o), a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+  if (mesh_.vertex_tags(x0) & (kFixedVertexTags | kLineVertexTags | kVertexBoundary)) return false;
+  const CurveLocation &at_a = curve_[a.index()], &at_b = curve_[b.index()];
+  if ((!at_a.edge.valid() && !at_a.vertex.valid()) || (!at_b.edge.valid() && !at_b.vertex.valid())) return false;
+  if (check_flip(mesh_, c) != TopologyRefusal::kNone) return false;
+  const Vector3 &pa = mesh_.position(a), &pb = mesh_.position(b), &p1 = mesh_.position(x1);
+  const double fraction = std::clamp(dot(mesh_.position(x0) - pa, pb - pa) / squared_norm(pb - pa), 0.1, 0.9);
+  CurveLocation location;
+  if (!curves_.point_along(at_a, at_b, fraction, location)) return false;
+  const Vector3 foot = within_flat_envelope(position_at(location), curves_.triangle_near(location));
+  gather_ball(x0, ball_);
+  const TriangleId t1 = M::triangle_of(o);
+  old_triangles_.assign(ball_.begin(), ball_.end());
+  old_triangles_.push_back(t1.index());
+  double old_min_quality = 1.0;
+  for (std::uint32_t k : old_triangles_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(k)));
+  const double cone = cone_of(old_triangles_);
+  const Value saved_metric = metric_[x0.index()];
+  const Vector3 saved_normal = normal_[x0.index()];
+  const std::uint32_t saved_hint = hint_[x0.index()];
+  const auto restore = [&] {
+    metric_[x0.index()] = saved_metric;
+    normal_[x0.index()] = saved_normal;
+    hint_[x0.index()] = saved_hint;
+    return false;
+  };
+  // On the line x0 has no single normal, as every line vertex (the cone is then taken at its
+  // smooth neighbours).
+  metric_[x0.index()] = metric_at(location);
+  normal_[x0.index()] = Vector3{};
+  hint_[x0.index()] = curves_.triangle_near(location).index();
+  // The flipped pair first (check_surface reads the moved vertex from the first), as flip_edge
+  // makes them: T0 = (x0, a, x1), T1 = (x1, b, x0); then the rest of x0's ball, x0 at the foot.
+  changed_.clear();
+  changed_.push_back({t.index(), {x0.index(), a.index(), x1.index()}, {foot, pa, p1}});
+  changed_.push_back({t1.index(), {x1.index(), b.index(), x0.index()}, {p1, pb, foot}});
+  for (std::uint32_t k : ball_) {
+    if (TriangleId(k) != t) changed_.push_back(candidate_of(TriangleId(k), x0, foot));
+  }
+  double new_min_quality = 1.0;
+  for (const Candidate& k : changed_) new_min_quality = std::min(new_min_quality, quality_of(k));
+  if (!(new_min_quality > old_min_quality)) return restore();
+  if (!check_shapes(changed_, std::min(min_quality_, old_min_quality))) return restore();
+  const Vector3 new_edge[2] = {foot, p1};
+  if (!check_surface(changed_, x0.index(), new_edge, cone)) return restore();
+  others_.clear();
+  if (!check_input(old_triangles_, changed_, others_) || !check_crossings(changed_, old_triangles_)) return restore();
+  commit_samples(old_triangles_, changed_, others_);
+  update_grid(old_triangles_, changed_);
+  flip_edge(mesh_, c);
+  mesh_.set_position(x0, foot);
+  mesh_.set_vertex_tags(x0, static_cast<std::uint8_t>(mesh_.vertex_tags(x0) | kVertexRidge));
+  for (VertexId end : {a, b}) {
+    Corner edge = find_edge(end, x0);
+    if (!edge.valid()) edge = find_edge(x0, end);
+    if (edge.valid()) mesh_.set_edge_tags(edge, kEdgeRidge);
+  }
+  curve_[x0.index()] = location;
+  ++caps_folded;
+  ++flips;
   return true;
 }
 
@@ -1055,12 +1138,14 @@ std::size_t Remesher<Kind>::repair_pass() {
       const Corner o = mesh_.opposite(c);
       repaired = try_collapse(c) || (o.valid() && try_collapse(o));
     }
-    // Then the collapses that merge the two ridge lines a sliver lies between.
+    // Then the collapses that merge the two ridge lines a sliver lies between, and a cap folded
+    // onto the ridge it leans on.
     for (int i = 0; i < 3 && !repaired; ++i) {
       const Corner c = M::corner(TriangleId(t), i);
       const Corner o = mesh_.opposite(c);
       repaired = try_collapse(c, true) || (o.valid() && try_collapse(o, true));
     }
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_fold_cap_onto_line(TriangleId(t));
     for (int i = 0; i < 3 && !repaired; ++i) {
       if (!mesh_.is_triangle_alive(TriangleId(t))) break;
       const VertexId corner_vertex = mesh_.vertex(M::corner(TriangleId(t), i));
@@ -1143,6 +1228,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   report.split_count = remesher.splits;
   report.collapse_count = remesher.collapses;
   report.ridge_merge_count = remesher.ridge_merges;
+  report.cap_fold_count = remesher.caps_folded;
   report.flip_count = remesher.flips;
   report.relocation_count = remesher.relocations;
   report.refusal_counts = remesher.refusals;

@@ -90,6 +90,9 @@ struct RemeshReport {
   // Repair-pass collapses that merged two ridge lines around a sliver (collapse_merges_ridge_lines);
   // counted in collapse_count too.
   std::size_t ridge_merge_count = 0;
+  // Repair-pass caps whose long ridge edge was flipped away, their obtuse vertex moved onto the
+  // ridge's curve (counted in flip_count too).
+  std::size_t cap_fold_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusal_counts{};
   FeatureReport features;
   UnitMeshReport input_unit_mesh;   // the input in its metric
