@@ -377,13 +377,12 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   metric.line_hausdorff = config.get_real("remesh.line_tolerance") * epsilon;
   metric.user_metric = read_user_metric(config, "remesh.metric_file", surface.vertex_slot_count());
 
-  // One attempt: metric, remesher, and the promises measured apart from the remesher; returns
-  // what it broke, split into the label areas and the rest.
+  // One attempt on `surface`: metric, remesher, and the promises measured apart from the
+  // remesher; what it broke goes to broken_areas (label areas) and broken (the rest).
   MetricField result;
   std::string broken, broken_areas;
   const nlohmann::json incoming = stage_json;  // what the caller put there (caps, the stage's name)
   const auto attempt = [&] {
-    surface = input;
     stage_json = incoming;
     MetricReport metric_report;
     const MetricField field = compute_metric(surface, metric, &metric_report, logger);
@@ -450,6 +449,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
     const std::string reason = "with corner proximity" + broken_areas;
     logger.warning("remesh: " + reason + " meshing again without corner proximity");
     metric.corner_proximity = false;
+    surface = input;
     attempt();
     stage_json["corner_proximity_fallback"] = reason;
   }

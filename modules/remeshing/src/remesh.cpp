@@ -69,7 +69,8 @@ constexpr std::uint32_t kPending = 0xFFFFFFFEu;  // the vertex or triangle a spl
 constexpr double kCheckMargin = 0.9;
 constexpr double kVertexPull = 0.5;
 // The input's samples (vertices, a grid inside each triangle, edges at a step of at most ε) are
-// checked with the same margin as the new triangles' grid.
+// checked with a wider margin than the new triangles' grid: at 0.9 the brain's anisotropic unit
+// mesh at 0.1% measured 1.03 ε from its geometric mesh, input to result; at 0.85, 0.93 ε.
 constexpr double kInputMargin = 0.85;
 constexpr std::uint8_t kFixedVertexTags = kVertexCorner | kVertexRequired | kVertexNonManifold;
 constexpr std::uint8_t kLineVertexTags = kVertexRidge | kVertexBoundary;
@@ -865,11 +866,9 @@ bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
   flip_edge(mesh_, c);
   mesh_.set_position(x0, foot);
   mesh_.set_vertex_tags(x0, static_cast<std::uint8_t>(mesh_.vertex_tags(x0) | kVertexRidge));
-  for (VertexId end : {a, b}) {
-    Corner edge = find_edge(end, x0);
-    if (!edge.valid()) edge = find_edge(x0, end);
-    if (edge.valid()) mesh_.set_edge_tags(edge, kEdgeRidge);
-  }
+  // In the flipped pair x0–a is opposite prev(c) in T0, b–x0 opposite o in T1: now the ridge.
+  mesh_.set_edge_tags(M::prev(c), kEdgeRidge);
+  mesh_.set_edge_tags(o, kEdgeRidge);
   curve_[x0.index()] = location;
   ++caps_folded;
   ++flips;

@@ -91,9 +91,10 @@ struct MetricOptions {
   // 2.7 times the triangles (Nefertiti at 0.5%; the femur and atrium unchanged). Corners on a label interface are left out: sized so at the frog's label
   // junctions, its label 17 (14 mm²) gained 4.9% of area on the support, over the remesh stage's
   // bound; without them the frog goes from 84.7% to 92.1% unit edges with every label kept at 0.1%.
-  // Off by default: the points it adds lie on the support, whose area is the smooth surface's, not
-  // the coarser geometric mesh's, and at 0.5% the frog's label 4 (12,434 mm²) then grew 1.6%, over
-  // the remesh stage's 1% bound on label areas, which is measured against the geometric mesh.
+  // Off here, on in the config and the CLI: the points it adds lie on the support, whose area is
+  // the smooth surface's, not the coarser geometric mesh's, and at 0.5% the frog's label 4
+  // (12,434 mm²) then grew 1.6%, over the remesh stage's 1% bound on label areas, which is
+  // measured against the geometric mesh; the stage (run_remesh_stage) then meshes again without it.
   bool corner_proximity = false;
   // A user metric per vertex slot (empty: none), intersected with the geometric metric;
   // see user_metric_from_solution.
