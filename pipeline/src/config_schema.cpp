@@ -127,6 +127,11 @@ const std::vector<KeyDescriptor>& table() {
        "Where the smoothed surface crosses itself (a folded thin sheet, a closed narrow gap), take back the "
        "smoothing of the vertices of the crossing triangles, then of their rings, by halves (1/2, 1/4, 1/8, then "
        "all) until no new crossing is left.", ""},
+      {"smooth", "tangential_iterations", ValueType::kInteger, "", std::int64_t{10}, 0, 1000, {},
+       "Sweeps of tangential relaxation after the filter: each free vertex moves halfway toward the centroid of "
+       "its ring within its tangent plane, when that raises the worst quality of its triangles and turns none of "
+       "their normals by more than 30 deg. Evens out marching-cubes slivers, whose noisy normals would become "
+       "ridges and corners for the later stages; 0 turns it off.", ""},
       {"smooth", "preserve_ridges", ValueType::kBool, "", false, 0, 0, {},
        "Detect ridges first and let ridge vertices move only along them. Off by default: on raw voxel "
        "surfaces every staircase step looks like a ridge.", ""},

@@ -70,6 +70,9 @@ nlohmann::json to_json(const SmoothingReport& r) {
           {"mean_displacement_mm", r.mean_displacement_mm},
           {"roughness_before_deg", r.roughness_before_deg},
           {"roughness_after_deg", r.roughness_after_deg},
+          {"tangential_moves", r.tangential_move_count},
+          {"min_quality_before", r.min_quality_before},
+          {"min_quality_after", r.min_quality_after},
           {"reverted_vertex_count", r.reverted_vertex_count},
           {"self_intersecting_pairs_after", r.self_intersecting_pairs_after},
           {"seconds", r.seconds}};
@@ -171,7 +174,8 @@ nlohmann::json to_json(const SimplifyReport& r) {
           {"output_vertices", r.output_vertex_count}, {"output_triangles", r.output_triangle_count},
           {"hausdorff_mm", r.hausdorff_mm},           {"collapses", r.collapse_count},
           {"flips", r.flip_count},                    {"relocations", r.relocation_count},
-          {"ridge_merges", r.ridge_merge_count},      {"refusals", refusals},
+          {"ridge_merges", r.ridge_merge_count},      {"ridge_reroutes", r.ridge_reroute_count},
+          {"refusals", refusals},
           {"features", to_json(r.features)},
           {"seconds", r.seconds}};
 }

@@ -157,6 +157,7 @@ SmoothingOptions smoothing_options(const CaseConfig& config) {
   options.keep_boundaries = config.get_bool("smooth.keep_boundaries");
   options.keep_label_interfaces = config.get_bool("smooth.keep_label_interfaces");
   options.prevent_self_intersections = config.get_bool("smooth.prevent_self_intersections");
+  options.tangential_iterations = static_cast<int>(config.get_integer("smooth.tangential_iterations"));
   return options;
 }
 

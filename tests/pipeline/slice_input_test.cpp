@@ -55,12 +55,15 @@ TEST(SliceInput, HeadStackConfigGivesAClosedSkull) {
   EXPECT_FALSE(read["slices"]["interpolated"].get<bool>());  // 1.5 mm slices under 3.2 mm pixels are not thick
   expect_closed_manifold_outward(result.report["stages"][1]["checks"]);
   EXPECT_EQ(result.report["stages"][1]["checks"]["components"].get<int>(), 1);
-  // Smoothing the one-voxel walls made triangles cross; the smoothing stage puts them back.
+  // Taubin's filter alone made triangles of the one-voxel walls cross, and the guard put them
+  // back; after the tangential relaxation (the default) nothing crosses in the first place
+  // (measured). Either way the smoothed skull is free of crossings.
   const auto& smoothed = result.report["stages"][2];
   ASSERT_EQ(smoothed["stage"].get<std::string>(), "smooth");
   expect_closed_manifold_outward(smoothed["checks"]);
   EXPECT_EQ(smoothed["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
-  EXPECT_GT(smoothed["smoothing"]["reverted_vertex_count"].get<std::size_t>(), 0u);
+  EXPECT_EQ(smoothed["smoothing"]["self_intersecting_pairs_after"].get<std::size_t>(), 0u);
+  EXPECT_GT(smoothed["smoothing"]["tangential_moves"].get<std::size_t>(), 0u);
   const SurfaceMesh skull = read_surface(folder / "head_skull/skull.vtp");
   const auto box = skull.bounding_box();
   // A skull: well over 100 mm across in the slice plane, and spanning most of the 138 mm stack.

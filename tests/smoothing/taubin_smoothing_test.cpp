@@ -68,11 +68,48 @@ TEST(TaubinSmoothing, KeepsBoundaryCornerAndLabelInterfaceVertices) {
   EXPECT_NE(grid.position(VertexId(9)), before.position(VertexId(9)));
 }
 
+// Vertices slid along the sphere most of the way to a neighbour make needles and slivers without
+// moving the surface; the tangential relaxation alone (no filter iterations) must even them out
+// and leave the surface where it was: every vertex stays near radius 10 and the volume barely
+// changes. The slid vertices are kept apart (none next to another), so no triangle inverts.
+TEST(TaubinSmoothing, TangentialRelaxationEvensOutSliversWithoutMovingTheSurface) {
+  SurfaceMesh sphere = testing::make_icosphere(4, 10.0);
+  std::vector<bool> blocked(sphere.vertex_slot_count(), false);
+  for (std::uint32_t v = 0; v < sphere.vertex_slot_count(); v += 7) {
+    if (blocked[v]) continue;
+    VertexId toward;
+    sphere.for_each_corner_around(VertexId(v), [&](Corner c) {
+      const VertexId w = sphere.vertex(SurfaceMesh::next(c));
+      blocked[w.index()] = true;
+      if (!toward.valid()) toward = w;
+    });
+    const Vector3 p = sphere.position(VertexId(v));
+    sphere.set_position(VertexId(v), 10.0 * normalized(p + 0.92 * (sphere.position(toward) - p)));
+  }
+  const double volume_before = enclosed_volume(sphere);
+  const SmoothingReport report = smooth_taubin(sphere, {.iterations = 0, .tangential_iterations = 10});
+  EXPECT_LT(report.min_quality_before, 0.2);
+  EXPECT_GT(report.min_quality_after, report.min_quality_before + 0.2);
+  EXPECT_GT(report.tangential_move_count, sphere.vertex_count());
+  for (std::uint32_t v = 0; v < sphere.vertex_slot_count(); ++v) {
+    EXPECT_NEAR(norm(sphere.position(VertexId(v))), 10.0, 0.05) << "vertex " << v;
+  }
+  EXPECT_LT(std::abs(enclosed_volume(sphere) - volume_before) / volume_before, 0.005);
+  EXPECT_EQ(sphere.validate(), "");
+  // Off, nothing moves.
+  SurfaceMesh untouched = sphere;
+  const SmoothingReport off = smooth_taubin(untouched, {.iterations = 0, .tangential_iterations = 0});
+  EXPECT_EQ(off.tangential_move_count, 0u);
+  EXPECT_EQ(off.max_displacement_mm, 0.0);
+}
+
 TEST(TaubinSmoothing, RejectsShrinkingParameters) {
   SurfaceMesh sphere = testing::make_icosphere(1);
   EXPECT_THROW(smooth_taubin(sphere, {.lambda = 0.5, .mu = -0.4}), Error);
   EXPECT_THROW(smooth_taubin(sphere, {.lambda = 0.0}), Error);
   EXPECT_THROW(smooth_taubin(sphere, {.iterations = -1}), Error);
+  EXPECT_THROW(smooth_taubin(sphere, {.tangential_iterations = -1}), Error);
+  EXPECT_THROW(smooth_taubin(sphere, {.tangential_iterations = 1001}), Error);
 }
 
 TEST(TaubinSmoothing, EnclosedVolumeOfCube) {
@@ -81,7 +118,9 @@ TEST(TaubinSmoothing, EnclosedVolumeOfCube) {
 
 // The MNI brain template's iso-surface has narrow sulci: 50 Taubin iterations make three pairs
 // of triangles cross there (measured). With the guard on, those vertices go back and the result
-// is free of crossings, like its input; the rest of the surface is smoothed as before.
+// is free of crossings, like its input; the rest of the surface is smoothed as before. The
+// tangential relaxation is off here: after it the same surface does not cross at all (measured),
+// and this case is the guard's.
 TEST(TaubinSmoothing, PutsBackVerticesWhereTheSmoothedBrainCrossesItself) {
   const auto path = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
   if (path.empty()) GTEST_SKIP() << "../shared/data/volumes/vtkdata_avg152T1_RL_nifti.nii.gz is absent";
@@ -89,12 +128,12 @@ TEST(TaubinSmoothing, PutsBackVerticesWhereTheSmoothedBrainCrossesItself) {
   ASSERT_EQ(find_self_intersections(input).intersecting_pair_count, 0u);
 
   SurfaceMesh unguarded = input;
-  const SmoothingReport unguarded_report = smooth_taubin(unguarded, {.prevent_self_intersections = false});
+  const SmoothingReport unguarded_report = smooth_taubin(unguarded, {.prevent_self_intersections = false, .tangential_iterations = 0});
   const std::size_t crossings_without_guard = find_self_intersections(unguarded).intersecting_pair_count;
   EXPECT_GT(crossings_without_guard, 0u) << "the case no longer exercises the guard";
 
   SurfaceMesh guarded = input;
-  const SmoothingReport report = smooth_taubin(guarded, {});
+  const SmoothingReport report = smooth_taubin(guarded, {.tangential_iterations = 0});
   EXPECT_EQ(find_self_intersections(guarded).intersecting_pair_count, 0u);
   EXPECT_EQ(report.self_intersecting_pairs_after, 0u);
   EXPECT_GT(report.reverted_vertex_count, 0u);

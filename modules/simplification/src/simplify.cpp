@@ -76,6 +76,7 @@ class Simplifier {
     build_reference();
     build_samples();
     build_grid();
+    sort_samples();
   }
 
   void collapse_pass();
@@ -83,7 +84,7 @@ class Simplifier {
   void repair_pass(double quality_floor);
   void relocation_pass();
 
-  std::size_t collapses = 0, flips = 0, relocations = 0, ridge_merges = 0;
+  std::size_t collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, ridge_reroutes = 0;
   std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusals{};
 
  private:
@@ -91,6 +92,7 @@ class Simplifier {
   void build_reference();
   void build_samples();
   void build_grid();
+  void sort_samples();
   void update_grid(const std::vector<Candidate>& changed, TriangleId removed_first, TriangleId removed_second);
 
   // Checks shared by every operation; `removed` triangles are about to disappear, `changed` are
@@ -115,7 +117,10 @@ class Simplifier {
   void gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const;
   // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
   bool try_collapse(Corner c, bool merge_ridge_lines = false);
-  bool try_flip(Corner c, double required_gain);
+  bool flip_reroutes_ridge(Corner c) const;
+  // reroute_ridge: the flip of a cap's long ridge edge, the line then passing through the cap's
+  // obtuse vertex (itself on a line), for the repair pass.
+  bool try_flip(Corner c, double required_gain, bool reroute_ridge = false);
   void push_edges_around(VertexId v);
 
   SurfaceMesh& mesh_;
@@ -162,6 +167,36 @@ void Simplifier::build_grid() {
     grid_->insert(t, mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
   }
   grid_triangle_count_ = count;
+}
+
+void Simplifier::sort_samples() {
+  // Renumbers the input samples list by list, keeping each list's order: an envelope check
+  // reads every sample of a ball, and after many re-attachments each list is scattered over the
+  // whole array, one cache miss per sample. Done at each rebuild of the grid (each halving of
+  // the triangle count).
+  std::vector<std::uint32_t> order, lengths(triangle_first_sample_.size(), 0);
+  order.reserve(sample_position_.size());
+  for (std::uint32_t t = 0; t < triangle_first_sample_.size(); ++t) {
+    for (std::uint32_t s = triangle_first_sample_[t]; s != kNone; s = sample_next_[s]) {
+      order.push_back(s);
+      ++lengths[t];
+    }
+  }
+  std::vector<Vector3> positions(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) positions[i] = sample_position_[order[i]];
+  sample_position_ = std::move(positions);
+  sample_triangle_.resize(order.size());
+  sample_next_.resize(order.size());
+  std::uint32_t index = 0;
+  for (std::uint32_t t = 0; t < triangle_first_sample_.size(); ++t) {
+    if (triangle_first_sample_[t] == kNone) continue;
+    const std::uint32_t length = lengths[t];
+    triangle_first_sample_[t] = index;
+    for (std::uint32_t i = 0; i < length; ++i, ++index) {
+      sample_triangle_[index] = t;
+      sample_next_[index] = i + 1 < length ? index + 1 : kNone;
+    }
+  }
 }
 
 void Simplifier::update_grid(const std::vector<Candidate>& changed, TriangleId removed_first, TriangleId removed_second) {
@@ -240,20 +275,37 @@ void Simplifier::build_samples() {
   // Each input triangle is sampled on a barycentric grid about ε apart (its corners are the
   // vertex samples above): the distance from the input to the result is a minimum over result
   // triangles, so it can peak inside an input triangle that straddles a crease of the result.
+  // The grid's interior points belong to the triangle; the points on an edge are made once, at
+  // the finer of the two triangles' steps (the same or denser points than each grid has there,
+  // and a third fewer samples than when each triangle sampled its own edges).
+  std::vector<int> divisions(triangle_count);
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const auto& tri = reference_.triangles[t];
     const Vector3 &a = reference_.positions[tri[0]], &b = reference_.positions[tri[1]], &c = reference_.positions[tri[2]];
     const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
-    const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 1, 6);
+    divisions[t] = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 1, 6);
+  }
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    const auto& tri = reference_.triangles[t];
+    const Vector3 &a = reference_.positions[tri[0]], &b = reference_.positions[tri[1]], &c = reference_.positions[tri[2]];
+    const int n = divisions[t];
     if (n == 1) {
       attach((a + b + c) / 3.0, t);
-      continue;
     }
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; i + j <= n; ++j) {
+    for (int i = 1; i < n; ++i) {
+      for (int j = 1; i + j < n; ++j) {
         const int l = n - i - j;
-        if (i == n || j == n || l == n) continue;
         attach((static_cast<double>(i) * a + static_cast<double>(j) * b + static_cast<double>(l) * c) / static_cast<double>(n), t);
+      }
+    }
+    for (int edge = 0; edge < 3; ++edge) {
+      // Edge opposite corner `edge`: from vertex edge+1 to vertex edge+2.
+      const std::uint32_t other = reference_.neighbours[t][edge];
+      if (other != kNone && other < t) continue;  // made by the other triangle
+      const int edge_divisions = other == kNone ? n : std::max(n, divisions[other]);
+      const Vector3 &from = reference_.positions[tri[(edge + 1) % 3]], &to = reference_.positions[tri[(edge + 2) % 3]];
+      for (int k = 1; k < edge_divisions; ++k) {
+        attach(from + (static_cast<double>(k) / static_cast<double>(edge_divisions)) * (to - from), t);
       }
     }
   }
@@ -512,6 +564,26 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
   return false;
 }
 
+bool Simplifier::flip_reroutes_ridge(Corner c) const {
+  // The edge opposite c is a plain ridge (no boundary, label or required tag: the labels on both
+  // sides stay as they are), c's vertex x0 is on a line and makes the triangle a cap (beyond
+  // 120°), and x0's two edges in it carry only ridge tags or none, so the line may run through
+  // x0 instead. The flip's usual checks bound the rest.
+  const Corner o = mesh_.opposite(c);
+  if (!o.valid() || mesh_.edge_tags(c) != kEdgeRidge || mesh_.label(M::triangle_of(c)) != mesh_.label(M::triangle_of(o))) return false;
+  const VertexId x0 = mesh_.vertex(c);
+  if (!(mesh_.vertex_tags(x0) & (kVertexRidge | kVertexCorner)) ||
+      (mesh_.vertex_tags(x0) & (kVertexRequired | kVertexNonManifold | kVertexBoundary))) {
+    return false;
+  }
+  for (Corner edge : {M::next(c), M::prev(c)}) {
+    if (mesh_.edge_tags(edge) & static_cast<std::uint8_t>(~kEdgeRidge)) return false;
+  }
+  const Vector3 p = mesh_.position(x0);
+  const Vector3 u = mesh_.position(mesh_.vertex(M::next(c))) - p, w = mesh_.position(mesh_.vertex(M::prev(c))) - p;
+  return dot(u, w) < -0.5 * norm(u) * norm(w);
+}
+
 bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
   if (merge_ridge_lines ? !collapse_merges_ridge_lines(mesh_, c) : !collapse_keeps_features(mesh_, c)) {
@@ -588,7 +660,10 @@ void Simplifier::collapse_pass() {
     if (squared_norm(mesh_.position(a) - mesh_.position(b)) != entry.squared_length) continue;
     if (try_collapse(c)) {
       push_edges_around(b);
-      if (2 * mesh_.triangle_count() < grid_triangle_count_) build_grid();
+      if (2 * mesh_.triangle_count() < grid_triangle_count_) {
+        build_grid();
+        sort_samples();
+      }
     }
   }
 }
@@ -604,10 +679,11 @@ void Simplifier::flip_pass() {
   }
 }
 
-bool Simplifier::try_flip(Corner corner, double required_gain) {
+bool Simplifier::try_flip(Corner corner, double required_gain, bool reroute_ridge) {
   {
     const Corner o = mesh_.opposite(corner);
-    if (!o.valid() || (mesh_.edge_tags(corner) & kFeatureEdgeTags)) return false;
+    if (!o.valid()) return false;
+    if (reroute_ridge ? !flip_reroutes_ridge(corner) : (mesh_.edge_tags(corner) & kFeatureEdgeTags) != 0) return false;
     if (check_flip(mesh_, corner) != TopologyRefusal::kNone) return false;
     const VertexId x0 = mesh_.vertex(corner), x1 = mesh_.vertex(o);
     const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
@@ -629,6 +705,14 @@ bool Simplifier::try_flip(Corner corner, double required_gain) {
     flip_edge(mesh_, corner);
     ++flips;
     for (VertexId v : {x0, x1, a, b}) ++vertex_version_[v.index()];
+    if (reroute_ridge) {
+      // In the flipped pair, x0–a is opposite prev(corner) in (x0, a, x1) and b–x0 opposite o in
+      // (x1, b, x0): the line now runs a–x0–b, and its three vertices become fixed corners.
+      mesh_.set_edge_tags(M::prev(corner), kEdgeRidge);
+      mesh_.set_edge_tags(o, kEdgeRidge);
+      for (VertexId v : {x0, a, b}) mark_merged_feature_vertex(mesh_, v);
+      ++ridge_reroutes;
+    }
   }
   return true;
 }
@@ -658,6 +742,9 @@ void Simplifier::repair_pass(double quality_floor) {
             repaired = true;
           }
         }
+      }
+      for (int i = 0; i < 3 && !repaired && mesh_.is_triangle_alive(TriangleId(t)); ++i) {
+        repaired = try_flip(M::corner(TriangleId(t), i), 1.0, true);
       }
       changed_any = changed_any || repaired;
     }
@@ -778,6 +865,7 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
   report.flip_count = simplifier.flips;
   report.relocation_count = simplifier.relocations;
   report.ridge_merge_count = simplifier.ridge_merges;
+  report.ridge_reroute_count = simplifier.ridge_reroutes;
   report.refusal_counts = simplifier.refusals;
   report.seconds = stopwatch.seconds();
   logger.info("simplify: " + std::to_string(report.input_triangle_count) + " -> " + std::to_string(report.output_triangle_count) +

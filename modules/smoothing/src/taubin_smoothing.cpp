@@ -136,6 +136,67 @@ void laplacian_step(const Rings& rings, const VertexMotion& motion, SmoothingWei
   });
 }
 
+// Quality 4√3·area/Σl² (1 for an equilateral triangle, 0 for a flat one).
+double shape_quality(const Vector3& a, const Vector3& b, const Vector3& c) {
+  const double squares = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
+  return squares > 0.0 ? 2.0 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / squares : 0.0;
+}
+
+double min_shape_quality(const SurfaceMesh& mesh) {
+  double worst = 1.0;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = mesh.triangle(TriangleId(t));
+    worst = std::min(worst, shape_quality(mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))));
+  }
+  return worst;
+}
+
+// One sweep of tangential relaxation, vertex after vertex (each move sees the ones before it, so
+// the guard below holds for the result): a free vertex moves `factor` of the way toward the
+// centroid of its ring within its tangent plane, when that raises the worst quality of its
+// triangles and turns none of their normals by more than 30°. Moving within the tangent plane
+// keeps the surface where it is to first order. Returns the number of vertices moved.
+std::size_t tangential_sweep(const SurfaceMesh& mesh, const Rings& rings, const VertexMotion& motion, double factor,
+                             std::vector<Vector3>& positions, std::vector<std::uint32_t>& fan) {
+  constexpr double kCosMaximumTurn = 0.8660254037844386;  // cos 30°
+  std::size_t moved = 0;
+  for (std::uint32_t v = 0; v < positions.size(); ++v) {
+    if (motion.motion[v] != Motion::kFree || rings.start[v + 1] == rings.start[v]) continue;
+    fan.clear();
+    mesh.for_each_corner_around(VertexId(v), [&](Corner c) { fan.push_back(SurfaceMesh::triangle_of(c).index()); });
+    Vector3 normal, centroid;
+    double old_min = 1.0;
+    for (std::uint32_t t : fan) {
+      const auto tri = mesh.triangle(TriangleId(t));
+      normal += cross(positions[tri[1]] - positions[tri[0]], positions[tri[2]] - positions[tri[0]]);
+      old_min = std::min(old_min, shape_quality(positions[tri[0]], positions[tri[1]], positions[tri[2]]));
+    }
+    normal = normalized(normal);
+    for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) centroid += positions[rings.neighbour[k]];
+    centroid = centroid / static_cast<double>(rings.start[v + 1] - rings.start[v]);
+    const Vector3 step = centroid - positions[v];
+    const Vector3 target = positions[v] + factor * (step - dot(step, normal) * normal);
+    double new_min = 1.0;
+    bool turned = false;
+    for (std::uint32_t t : fan) {
+      const auto tri = mesh.triangle(TriangleId(t));
+      std::array<Vector3, 3> p = {positions[tri[0]], positions[tri[1]], positions[tri[2]]};
+      const Vector3 before = cross(p[1] - p[0], p[2] - p[0]);
+      for (int i = 0; i < 3; ++i) {
+        if (tri[i] == v) p[i] = target;
+      }
+      const Vector3 after = cross(p[1] - p[0], p[2] - p[0]);
+      new_min = std::min(new_min, shape_quality(p[0], p[1], p[2]));
+      turned = turned || !(dot(before, after) > kCosMaximumTurn * norm(before) * norm(after));
+    }
+    if (turned || !(new_min > old_min)) continue;
+    positions[v] = target;
+    ++moved;
+  }
+  return moved;
+}
+
 }  // namespace
 
 double enclosed_volume(const SurfaceMesh& mesh) {
@@ -215,6 +276,9 @@ std::size_t revert_crossings(SurfaceMesh& mesh, const Rings& rings, const std::v
 
 SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options, const Logger& logger) {
   if (options.iterations < 0) throw Error("smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
+  if (options.tangential_iterations < 0 || options.tangential_iterations > 1000) {
+    throw Error("smooth: tangential_iterations must be in [0, 1000], got " + std::to_string(options.tangential_iterations));
+  }
   if (!(options.lambda > 0.0 && options.lambda < 1.0)) {
     throw Error("smooth: lambda must be in (0, 1), got " + std::to_string(options.lambda));
   }
@@ -227,6 +291,7 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   report.iterations = options.iterations;
   report.volume_before_mm3 = enclosed_volume(mesh);
   report.roughness_before_deg = mean_dihedral_deviation_deg(mesh);
+  report.min_quality_before = min_shape_quality(mesh);
 
   const Rings rings = build_rings(mesh);
   const VertexMotion motion = classify_vertices(mesh, options);
@@ -244,6 +309,14 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     laplacian_step(rings, motion, options.weighting, options.lambda, current, scratch);
     laplacian_step(rings, motion, options.weighting, options.mu, scratch, current);
+  }
+  {
+    std::vector<std::uint32_t> fan;
+    for (int sweep = 0; sweep < options.tangential_iterations; ++sweep) {
+      const std::size_t moved = tangential_sweep(mesh, rings, motion, 0.5, current, fan);
+      report.tangential_move_count += moved;
+      if (moved == 0) break;
+    }
   }
   for (std::uint32_t v = 0; v < current.size(); ++v) {
     if (mesh.is_vertex_alive(VertexId(v))) mesh.set_position(VertexId(v), current[v]);
@@ -269,6 +342,7 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
     report.volume_change_percent = 100.0 * (report.volume_after_mm3 - report.volume_before_mm3) / std::abs(report.volume_before_mm3);
   }
   report.roughness_after_deg = mean_dihedral_deviation_deg(mesh);
+  report.min_quality_after = min_shape_quality(mesh);
   report.seconds = stopwatch.seconds();
   logger.info("smooth: " + std::to_string(options.iterations) + " lambda|mu iterations, volume change " +
               std::to_string(report.volume_change_percent) + " %");

@@ -31,6 +31,13 @@ struct SmoothingOptions {
   // round) give back half their displacement, then half again, then all of it, until no crossing
   // is left that the input did not have.
   bool prevent_self_intersections = true;
+  // Sweeps of tangential relaxation after the filter (0: none; at most 1000): each free vertex
+  // moves halfway toward the centroid of its ring within its tangent plane, when that raises the
+  // worst quality of its triangles and turns none of their normals by more than 30°. The filter
+  // leaves marching-cubes slivers as slivers, whose noisy normals become ridges and corners that
+  // every later stage must keep (measured on the MNI brain: the geometric mesh's worst triangle
+  // at 0.1%, 0.042, was an input triangle enclosed by such ridges; docs/benchmarks.md).
+  int tangential_iterations = 10;
 };
 
 struct SmoothingReport {
@@ -48,6 +55,9 @@ struct SmoothingReport {
   // as smoothing spreads curvature evenly over a round object).
   double roughness_before_deg = 0.0;
   double roughness_after_deg = 0.0;
+  std::size_t tangential_move_count = 0;            // vertex moves of the tangential relaxation, over all sweeps
+  double min_quality_before = 0.0;                  // worst triangle quality, 4√3·area/Σl²
+  double min_quality_after = 0.0;
   std::size_t reverted_vertex_count = 0;            // vertices that gave back any displacement to stop a crossing
   std::size_t self_intersecting_pairs_after = 0;    // crossings left (only those of the input)
   double seconds = 0.0;
