@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -48,11 +49,15 @@ constexpr double kShortEdge = 0.7071067811865476;  // 1/√2: collapse below
 // (measured: 97.1% -> 98.5% unit edges on the femur at 0.1%).
 constexpr double kCollapseLongEdge = 1.6;
 // In the repair pass a collapse that removes a triangle below the quality floor may make an edge
-// up to this long: one edge outside [1/√2, √2] costs less than a sliver, and no split follows to
-// cut it again. Measured at 0.1% (METRIC_FACTOR=0.5 bench/remesh_table): triangles below 0.3 on the
-// MNI brain 150 -> 120 (3.0: 103), foot bones unit edges 84.8% -> 85.4%; hip, Nefertiti and bunny
-// unchanged to the third digit.
-constexpr double kRepairCollapseLongEdge = 2.2;
+// of any length (the quality floor still holds for every new triangle): one edge outside
+// [1/√2, √2] costs less than a sliver, and no split follows to cut it again. Where corners crowd
+// (a voxel-scale handle, sizes at h_min) the edges left around a needle are already 2-8 long in
+// the metric, and the guard refused every collapse of its short edge. Measured at 0.1%
+// (CORNER_PROXIMITY=1 METRIC_FACTOR=0.5 bench/remesh_table), triangles below 0.3 with the guard
+// at 2.2 → none: frog liver 35 → 16 (min 0.041 → 0.056), MNI brain 66 → 37, foot bones 399 → 229,
+// Nefertiti 66 → 60 (min 0.072 → 0.197); unit edges unchanged (96.7%, 96.6%, 85.1 → 85.7%, 97.3%).
+// (At 2.2 it had taken the brain's 150 → 120 against the main passes' 1.6.)
+constexpr double kRepairCollapseLongEdge = std::numeric_limits<double>::infinity();
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
 // after it repair them, so it refuses only what is nearly flat.
 constexpr double kSplitQualityFloor = 0.02;
