@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double relative = std::atof(argv[1]);
-  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | measured Hausdorff (mm) | min quality | min angle (deg) | self-intersections | refusals (top) | ridge merges / reroutes |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| surface | np | ne | epsilon (mm) | npg | neg | time (s) | measured Hausdorff (mm) | min quality | min angle (deg) | self-intersections | refusals (top) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 2; i < argc; ++i) {
     try {
       const std::string name = argv[i];
@@ -84,12 +84,11 @@ int main(int argc, char** argv) {
           }
         }
       }
-      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %.4g (%.3f eps; out %.3f in %.3f) | %.3f | %.2f | %zu | %s %zu | %zu / %zu |\n", argv[i], np, ne,
+      std::printf("| %s | %u | %u | %.4g | %zu | %zu | %.2f | %.4g (%.3f eps; out %.3f in %.3f) | %.3f | %.2f | %zu | %s %zu |\n", argv[i], np, ne,
                   report.hausdorff_mm, report.output_vertex_count, report.output_triangle_count, report.seconds, measured.max_mm,
                   measured.max_mm / report.hausdorff_mm, measured.from_first_max_mm / report.hausdorff_mm,
                   measured.from_second_max_mm / report.hausdorff_mm, quality.min_quality, quality.min_angle_deg, crossings,
-                  std::string(simplify_refusal_name(static_cast<SimplifyRefusal>(top))).c_str(), report.refusal_counts[top],
-                  report.ridge_merge_count, report.ridge_reroute_count);
+                  std::string(simplify_refusal_name(static_cast<SimplifyRefusal>(top))).c_str(), report.refusal_counts[top]);
     } catch (const std::exception& error) {
       std::printf("| %s | failed: %s |\n", argv[i], error.what());
     }

@@ -174,8 +174,7 @@ nlohmann::json to_json(const SimplifyReport& r) {
           {"output_vertices", r.output_vertex_count}, {"output_triangles", r.output_triangle_count},
           {"hausdorff_mm", r.hausdorff_mm},           {"collapses", r.collapse_count},
           {"flips", r.flip_count},                    {"relocations", r.relocation_count},
-          {"ridge_merges", r.ridge_merge_count},      {"ridge_reroutes", r.ridge_reroute_count},
-          {"refusals", refusals},
+          {"ridge_merges", r.ridge_merge_count},      {"refusals", refusals},
           {"features", to_json(r.features)},
           {"seconds", r.seconds}};
 }

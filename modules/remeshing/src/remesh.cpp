@@ -55,7 +55,7 @@ constexpr double kCollapseLongEdge = 1.6;
 // the metric, and the guard refused every collapse of its short edge. Measured at 0.1%
 // (CORNER_PROXIMITY=1 METRIC_FACTOR=0.5 bench/remesh_table), triangles below 0.3 with the guard
 // at 2.2 → none: frog liver 35 → 16 (min 0.041 → 0.056), MNI brain 66 → 37, foot bones 399 → 229,
-// Nefertiti 66 → 60 (min 0.072 → 0.197); unit edges unchanged (96.7%, 96.6%, 85.1 → 85.7%, 97.3%).
+// Nefertiti 12 → 8 (min 0.072 → 0.197); unit edges unchanged (96.7%, 96.6%, 85.1 → 85.7%, 97.3%).
 // (At 2.2 it had taken the brain's 150 → 120 against the main passes' 1.6.)
 constexpr double kRepairCollapseLongEdge = std::numeric_limits<double>::infinity();
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations

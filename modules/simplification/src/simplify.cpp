@@ -84,7 +84,7 @@ class Simplifier {
   void repair_pass(double quality_floor);
   void relocation_pass();
 
-  std::size_t collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, ridge_reroutes = 0;
+  std::size_t collapses = 0, flips = 0, relocations = 0, ridge_merges = 0;
   std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusals{};
 
  private:
@@ -117,10 +117,7 @@ class Simplifier {
   void gather_ball(VertexId v, std::vector<std::uint32_t>& triangles) const;
   // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
   bool try_collapse(Corner c, bool merge_ridge_lines = false);
-  bool flip_reroutes_ridge(Corner c) const;
-  // reroute_ridge: the flip of a cap's long ridge edge, the line then passing through the cap's
-  // obtuse vertex (itself on a line), for the repair pass.
-  bool try_flip(Corner c, double required_gain, bool reroute_ridge = false);
+  bool try_flip(Corner c, double required_gain);
   void push_edges_around(VertexId v);
 
   SurfaceMesh& mesh_;
@@ -564,26 +561,6 @@ bool Simplifier::check_self_intersection(const std::vector<Candidate>& changed, 
   return false;
 }
 
-bool Simplifier::flip_reroutes_ridge(Corner c) const {
-  // The edge opposite c is a plain ridge (no boundary, label or required tag: the labels on both
-  // sides stay as they are), c's vertex x0 is on a line and makes the triangle a cap (beyond
-  // 120°), and x0's two edges in it carry only ridge tags or none, so the line may run through
-  // x0 instead. The flip's usual checks bound the rest.
-  const Corner o = mesh_.opposite(c);
-  if (!o.valid() || mesh_.edge_tags(c) != kEdgeRidge || mesh_.label(M::triangle_of(c)) != mesh_.label(M::triangle_of(o))) return false;
-  const VertexId x0 = mesh_.vertex(c);
-  if (!(mesh_.vertex_tags(x0) & (kVertexRidge | kVertexCorner)) ||
-      (mesh_.vertex_tags(x0) & (kVertexRequired | kVertexNonManifold | kVertexBoundary))) {
-    return false;
-  }
-  for (Corner edge : {M::next(c), M::prev(c)}) {
-    if (mesh_.edge_tags(edge) & static_cast<std::uint8_t>(~kEdgeRidge)) return false;
-  }
-  const Vector3 p = mesh_.position(x0);
-  const Vector3 u = mesh_.position(mesh_.vertex(M::next(c))) - p, w = mesh_.position(mesh_.vertex(M::prev(c))) - p;
-  return dot(u, w) < -0.5 * norm(u) * norm(w);
-}
-
 bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
   if (merge_ridge_lines ? !collapse_merges_ridge_lines(mesh_, c) : !collapse_keeps_features(mesh_, c)) {
@@ -679,11 +656,10 @@ void Simplifier::flip_pass() {
   }
 }
 
-bool Simplifier::try_flip(Corner corner, double required_gain, bool reroute_ridge) {
+bool Simplifier::try_flip(Corner corner, double required_gain) {
   {
     const Corner o = mesh_.opposite(corner);
-    if (!o.valid()) return false;
-    if (reroute_ridge ? !flip_reroutes_ridge(corner) : (mesh_.edge_tags(corner) & kFeatureEdgeTags) != 0) return false;
+    if (!o.valid() || (mesh_.edge_tags(corner) & kFeatureEdgeTags)) return false;
     if (check_flip(mesh_, corner) != TopologyRefusal::kNone) return false;
     const VertexId x0 = mesh_.vertex(corner), x1 = mesh_.vertex(o);
     const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
@@ -705,14 +681,6 @@ bool Simplifier::try_flip(Corner corner, double required_gain, bool reroute_ridg
     flip_edge(mesh_, corner);
     ++flips;
     for (VertexId v : {x0, x1, a, b}) ++vertex_version_[v.index()];
-    if (reroute_ridge) {
-      // In the flipped pair, x0–a is opposite prev(corner) in (x0, a, x1) and b–x0 opposite o in
-      // (x1, b, x0): the line now runs a–x0–b, and its three vertices become fixed corners.
-      mesh_.set_edge_tags(M::prev(corner), kEdgeRidge);
-      mesh_.set_edge_tags(o, kEdgeRidge);
-      for (VertexId v : {x0, a, b}) mark_merged_feature_vertex(mesh_, v);
-      ++ridge_reroutes;
-    }
   }
   return true;
 }
@@ -742,9 +710,6 @@ void Simplifier::repair_pass(double quality_floor) {
             repaired = true;
           }
         }
-      }
-      for (int i = 0; i < 3 && !repaired && mesh_.is_triangle_alive(TriangleId(t)); ++i) {
-        repaired = try_flip(M::corner(TriangleId(t), i), 1.0, true);
       }
       changed_any = changed_any || repaired;
     }
@@ -865,7 +830,6 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
   report.flip_count = simplifier.flips;
   report.relocation_count = simplifier.relocations;
   report.ridge_merge_count = simplifier.ridge_merges;
-  report.ridge_reroute_count = simplifier.ridge_reroutes;
   report.refusal_counts = simplifier.refusals;
   report.seconds = stopwatch.seconds();
   logger.info("simplify: " + std::to_string(report.input_triangle_count) + " -> " + std::to_string(report.output_triangle_count) +

@@ -48,9 +48,6 @@ struct SimplifyReport {
   // Collapses of the closing repair pass that merged two ridge lines around a sliver between them
   // (collapse_merges_ridge_lines); counted in collapse_count too.
   std::size_t ridge_merge_count = 0;
-  // Flips of the repair pass that rerouted a ridge line through the obtuse vertex of a cap
-  // leaning on it (that vertex already on another line); counted in flip_count too.
-  std::size_t ridge_reroute_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusal_counts{};
   FeatureReport features;
   double seconds = 0.0;
