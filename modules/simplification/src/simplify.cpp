@@ -127,6 +127,8 @@ class Simplifier {
   std::vector<Vector3> vertex_normal_;       // reference normal carried by each current vertex
   // Input samples: position, current triangle, and an intrusive list per current triangle.
   std::vector<Vector3> sample_position_;
+  std::vector<Vector3> sort_positions_;                 // sort_samples' scratch
+  std::vector<std::uint32_t> sort_order_, sort_lengths_;  // sort_samples' scratch
   std::vector<std::uint32_t> sample_triangle_, sample_next_, triangle_first_sample_;
   // Workspace, reused so the hot loops do not allocate.
   std::vector<std::uint32_t> ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
@@ -171,17 +173,22 @@ void Simplifier::sort_samples() {
   // reads every sample of a ball, and after many re-attachments each list is scattered over the
   // whole array, one cache miss per sample. Done at each rebuild of the grid (each halving of
   // the triangle count).
-  std::vector<std::uint32_t> order, lengths(triangle_first_sample_.size(), 0);
-  order.reserve(sample_position_.size());
+  // The scratch buffers are members, swapped with the live ones: from the second call on, their
+  // pages are already mapped (fresh buffers cost a page fault per 4 KB, ~3% of the whole run).
+  std::vector<std::uint32_t>& order = sort_order_;
+  std::vector<std::uint32_t>& lengths = sort_lengths_;
+  order.clear();
+  lengths.assign(triangle_first_sample_.size(), 0);
   for (std::uint32_t t = 0; t < triangle_first_sample_.size(); ++t) {
     for (std::uint32_t s = triangle_first_sample_[t]; s != kNone; s = sample_next_[s]) {
       order.push_back(s);
       ++lengths[t];
     }
   }
-  std::vector<Vector3> positions(order.size());
+  std::vector<Vector3>& positions = sort_positions_;
+  positions.resize(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) positions[i] = sample_position_[order[i]];
-  sample_position_ = std::move(positions);
+  std::swap(sample_position_, positions);
   sample_triangle_.resize(order.size());
   sample_next_.resize(order.size());
   std::uint32_t index = 0;
@@ -256,10 +263,9 @@ void Simplifier::build_reference() {
 }
 
 void Simplifier::build_samples() {
+
   const std::uint32_t vertex_count = mesh_.vertex_slot_count();
   const std::uint32_t triangle_count = mesh_.triangle_slot_count();
-  sample_position_.reserve(vertex_count + triangle_count);
-  sample_triangle_.reserve(vertex_count + triangle_count);
   triangle_first_sample_.assign(triangle_count, kNone);
   auto attach = [&](const Vector3& p, std::uint32_t t) {
     const auto s = static_cast<std::uint32_t>(sample_position_.size());
@@ -268,9 +274,8 @@ void Simplifier::build_samples() {
     sample_next_.push_back(triangle_first_sample_[t]);
     triangle_first_sample_[t] = s;
   };
-  for (std::uint32_t v = 0; v < vertex_count; ++v) attach(reference_.positions[v], vertex_hint_[v]);
   // Each input triangle is sampled on a barycentric grid about ε apart (its corners are the
-  // vertex samples above): the distance from the input to the result is a minimum over result
+  // vertex samples): the distance from the input to the result is a minimum over result
   // triangles, so it can peak inside an input triangle that straddles a crease of the result.
   // The grid's interior points belong to the triangle; the points on an edge are made once, at
   // the finer of the two triangles' steps (the same or denser points than each grid has there,
@@ -282,6 +287,22 @@ void Simplifier::build_samples() {
     const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
     divisions[t] = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 1, 6);
   }
+  // Counted first, so that the arrays are allocated once (growing them copied and page-faulted
+  // each several times over).
+  std::size_t sample_count = vertex_count;
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    const std::size_t n = static_cast<std::size_t>(divisions[t]);
+    sample_count += n == 1 ? 1 : (n - 1) * (n - 2) / 2;
+    for (int edge = 0; edge < 3; ++edge) {
+      const std::uint32_t other = reference_.neighbours[t][edge];
+      if (other != kNone && other < t) continue;
+      sample_count += static_cast<std::size_t>(other == kNone ? divisions[t] : std::max(divisions[t], divisions[other])) - 1;
+    }
+  }
+  sample_position_.reserve(sample_count);
+  sample_triangle_.reserve(sample_count);
+  sample_next_.reserve(sample_count);
+  for (std::uint32_t v = 0; v < vertex_count; ++v) attach(reference_.positions[v], vertex_hint_[v]);
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const auto& tri = reference_.triangles[t];
     const Vector3 &a = reference_.positions[tri[0]], &b = reference_.positions[tri[1]], &c = reference_.positions[tri[2]];
