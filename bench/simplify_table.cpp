@@ -41,6 +41,12 @@ int main(int argc, char** argv) {
       for (std::size_t r = 1; r < report.refusal_counts.size(); ++r) {
         if (report.refusal_counts[r] > report.refusal_counts[top]) top = r;
       }
+      if (std::getenv("VERBOSE")) {
+        std::fprintf(stderr, "refusals:");
+        for (std::size_t r = 0; r < report.refusal_counts.size(); ++r)
+          std::fprintf(stderr, " %s %zu", std::string(simplify_refusal_name(static_cast<SimplifyRefusal>(r))).c_str(), report.refusal_counts[r]);
+        std::fprintf(stderr, "; collapses %zu flips %zu relocations %zu\n", report.collapse_count, report.flip_count, report.relocation_count);
+      }
       const bool measure = !(std::getenv("MEASURE") && std::string(std::getenv("MEASURE")) == "0");
       const HausdorffReport measured = measure ? measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm}) : HausdorffReport{};
       if (const char* save = std::getenv("SAVE")) write_surface(mesh, std::string(save) + "/" + std::to_string(i) + ".ply");
