@@ -1,3 +1,4 @@
 anatomesh_add_test(simplification_tests SOURCES simplify_test.cpp triangle_geometry_test.cpp LIBRARIES anatomesh_simplification)
 anatomesh_add_test(simplification_real_tests SOURCES real_surfaces_test.cpp
-  LIBRARIES anatomesh_simplification anatomesh_mesh_io anatomesh_verification)
+  LIBRARIES anatomesh_simplification anatomesh_mesh_io anatomesh_verification anatomesh_image_io anatomesh_extraction
+  anatomesh_smoothing)

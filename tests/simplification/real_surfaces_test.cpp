@@ -5,11 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <tuple>
 
+#include "anatomesh/extraction/extract_surface.h"
+#include "anatomesh/image_io/image_io.h"
 #include "anatomesh/mesh_io/surface_io.h"
 #include "anatomesh/simplification/simplify.h"
+#include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/verification/hausdorff.h"
 #include "anatomesh/verification/quality.h"
 #include "anatomesh/verification/self_intersection.h"
@@ -56,6 +60,29 @@ INSTANTIATE_TEST_SUITE_P(Scans, RealGeometricMesh,
                            name = name.substr(0, name.find('.'));
                            return name + (std::get<1>(info.param) < 0.002 ? "_0_1_percent" : "_0_5_percent");
                          });
+
+// A marching-cubes organ (the frog's liver, label 10, largest component, smoothed with the
+// defaults): 151,840 triangles on 1 × 1 × 1.5 mm voxels, the surface of Table I that comes closest
+// to its bound — at 0.1% the result's side measured 0.993 ε (in a bulge between the nodes of a
+// new triangle's grid, which is checked at 0.85 ε). Within ε with no sampling slack.
+TEST(RealGeometricMesh, MarchingCubesLiverStaysWithinEpsilon) {
+  const auto path = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/volumes/vtkdata_frog/frogtissue.mhd is absent";
+  const Image image = read_image(path);
+  SurfaceMesh mesh = extract_surface(image, {.labels = {10}, .largest_component = true});
+  smooth_taubin(mesh, {});
+  mesh.compact();
+  const SurfaceMesh input = mesh;
+  const SimplifyReport report = simplify(mesh, {.hausdorff_relative = 0.001});
+  const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+  std::cout << "liver: " << report.input_triangle_count << " -> " << report.output_triangle_count << " triangles, result side "
+            << measured.from_first_max_mm / report.hausdorff_mm << " eps, input side " << measured.from_second_max_mm / report.hausdorff_mm
+            << " eps\n";
+  EXPECT_LT(report.output_triangle_count, report.input_triangle_count / 3);
+  EXPECT_LE(measured.max_mm, report.hausdorff_mm);
+  EXPECT_EQ(find_self_intersections(mesh, 1).intersecting_pair_count, 0u);
+  EXPECT_EQ(euler_characteristic(mesh), euler_characteristic(input));
+}
 
 }  // namespace
 }  // namespace anatomesh
