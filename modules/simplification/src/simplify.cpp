@@ -263,7 +263,6 @@ void Simplifier::build_reference() {
 }
 
 void Simplifier::build_samples() {
-
   const std::uint32_t vertex_count = mesh_.vertex_slot_count();
   const std::uint32_t triangle_count = mesh_.triangle_slot_count();
   triangle_first_sample_.assign(triangle_count, kNone);
@@ -287,17 +286,19 @@ void Simplifier::build_samples() {
     const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
     divisions[t] = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 1, 6);
   }
+  // Divisions of the edge opposite corner `edge` of t, 0 where the neighbour across makes it.
+  const auto edge_divisions = [&](std::uint32_t t, int edge) {
+    const std::uint32_t other = reference_.neighbours[t][edge];
+    if (other == kNone) return divisions[t];
+    return other < t ? 0 : std::max(divisions[t], divisions[other]);
+  };
   // Counted first, so that the arrays are allocated once (growing them copied and page-faulted
   // each several times over).
   std::size_t sample_count = vertex_count;
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const std::size_t n = static_cast<std::size_t>(divisions[t]);
     sample_count += n == 1 ? 1 : (n - 1) * (n - 2) / 2;
-    for (int edge = 0; edge < 3; ++edge) {
-      const std::uint32_t other = reference_.neighbours[t][edge];
-      if (other != kNone && other < t) continue;
-      sample_count += static_cast<std::size_t>(other == kNone ? divisions[t] : std::max(divisions[t], divisions[other])) - 1;
-    }
+    for (int edge = 0; edge < 3; ++edge) sample_count += static_cast<std::size_t>(std::max(edge_divisions(t, edge) - 1, 0));
   }
   sample_position_.reserve(sample_count);
   sample_triangle_.reserve(sample_count);
@@ -318,13 +319,9 @@ void Simplifier::build_samples() {
     }
     for (int edge = 0; edge < 3; ++edge) {
       // Edge opposite corner `edge`: from vertex edge+1 to vertex edge+2.
-      const std::uint32_t other = reference_.neighbours[t][edge];
-      if (other != kNone && other < t) continue;  // made by the other triangle
-      const int edge_divisions = other == kNone ? n : std::max(n, divisions[other]);
+      const int m = edge_divisions(t, edge);
       const Vector3 &from = reference_.positions[tri[(edge + 1) % 3]], &to = reference_.positions[tri[(edge + 2) % 3]];
-      for (int k = 1; k < edge_divisions; ++k) {
-        attach(from + (static_cast<double>(k) / static_cast<double>(edge_divisions)) * (to - from), t);
-      }
+      for (int k = 1; k < m; ++k) attach(from + (static_cast<double>(k) / static_cast<double>(m)) * (to - from), t);
     }
   }
 }

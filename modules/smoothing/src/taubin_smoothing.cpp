@@ -12,6 +12,8 @@
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
+#include "anatomesh/core/triangle_geometry.h"
+#include "anatomesh/verification/quality.h"
 #include "anatomesh/verification/self_intersection.h"
 
 namespace anatomesh {
@@ -136,22 +138,6 @@ void laplacian_step(const Rings& rings, const VertexMotion& motion, SmoothingWei
   });
 }
 
-// Quality 4√3·area/Σl² (1 for an equilateral triangle, 0 for a flat one).
-double shape_quality(const Vector3& a, const Vector3& b, const Vector3& c) {
-  const double squares = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
-  return squares > 0.0 ? 2.0 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / squares : 0.0;
-}
-
-double min_shape_quality(const SurfaceMesh& mesh) {
-  double worst = 1.0;
-  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
-    if (!mesh.is_triangle_alive(TriangleId(t))) continue;
-    const auto v = mesh.triangle(TriangleId(t));
-    worst = std::min(worst, shape_quality(mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))));
-  }
-  return worst;
-}
-
 // One sweep of tangential relaxation, vertex after vertex (each move sees the ones before it, so
 // the guard below holds for the result): a free vertex moves `factor` of the way toward the
 // centroid of its ring within its tangent plane, when that raises the worst quality of its
@@ -170,7 +156,7 @@ std::size_t tangential_sweep(const SurfaceMesh& mesh, const Rings& rings, const 
     for (std::uint32_t t : fan) {
       const auto tri = mesh.triangle(TriangleId(t));
       normal += cross(positions[tri[1]] - positions[tri[0]], positions[tri[2]] - positions[tri[0]]);
-      old_min = std::min(old_min, shape_quality(positions[tri[0]], positions[tri[1]], positions[tri[2]]));
+      old_min = std::min(old_min, triangle_quality(positions[tri[0]], positions[tri[1]], positions[tri[2]]));
     }
     normal = normalized(normal);
     for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) centroid += positions[rings.neighbour[k]];
@@ -187,7 +173,7 @@ std::size_t tangential_sweep(const SurfaceMesh& mesh, const Rings& rings, const 
         if (tri[i] == v) p[i] = target;
       }
       const Vector3 after = cross(p[1] - p[0], p[2] - p[0]);
-      new_min = std::min(new_min, shape_quality(p[0], p[1], p[2]));
+      new_min = std::min(new_min, triangle_quality(p[0], p[1], p[2]));
       turned = turned || !(dot(before, after) > kCosMaximumTurn * norm(before) * norm(after));
     }
     if (turned || !(new_min > old_min)) continue;
@@ -291,7 +277,7 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   report.iterations = options.iterations;
   report.volume_before_mm3 = enclosed_volume(mesh);
   report.roughness_before_deg = mean_dihedral_deviation_deg(mesh);
-  report.min_quality_before = min_shape_quality(mesh);
+  report.min_quality_before = measure_triangle_quality(mesh).min_quality;
 
   const Rings rings = build_rings(mesh);
   const VertexMotion motion = classify_vertices(mesh, options);
@@ -342,7 +328,7 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
     report.volume_change_percent = 100.0 * (report.volume_after_mm3 - report.volume_before_mm3) / std::abs(report.volume_before_mm3);
   }
   report.roughness_after_deg = mean_dihedral_deviation_deg(mesh);
-  report.min_quality_after = min_shape_quality(mesh);
+  report.min_quality_after = measure_triangle_quality(mesh).min_quality;
   report.seconds = stopwatch.seconds();
   logger.info("smooth: " + std::to_string(options.iterations) + " lambda|mu iterations, volume change " +
               std::to_string(report.volume_change_percent) + " %");
