@@ -7,7 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "anatomesh/core/surface_mesh.h"
@@ -19,35 +20,34 @@ namespace anatomesh {
 class TriangleGrid {
  public:
   TriangleGrid(double cell_size, std::uint32_t triangle_slots)
-      : inverse_cell_(1.0 / cell_size), ranges_(triangle_slots), boxes_(triangle_slots), stamp_(triangle_slots, 0) {}
+      : inverse_cell_(1.0 / cell_size), ranges_(triangle_slots) {}
 
   // Makes room for triangle slots up to `triangle_slots` (a mesh that splits edges grows).
   void grow(std::uint32_t triangle_slots) {
     if (triangle_slots <= ranges_.size()) return;
     ranges_.resize(triangle_slots);
-    boxes_.resize(triangle_slots);
-    stamp_.resize(triangle_slots, 0);
   }
 
   void insert(std::uint32_t triangle, const Vector3& a, const Vector3& b, const Vector3& c) {
     Range& range = ranges_[triangle];
-    Box& box = boxes_[triangle];
-    box.low = component_min(component_min(a, b), c);
-    box.high = component_max(component_max(a, b), c);
-    range = cells_of(box.low, box.high);
+    const Box box = outward_box(component_min(component_min(a, b), c), component_max(component_max(a, b), c));
+    // The cells from the stored (rounded) box, so that a query's deduplication below, which reads
+    // the stored box, agrees with where the triangle was put.
+    range = cells_of(box.low_point(), box.high_point());
     range.present = true;
-    for_each_cell(range, [&](std::uint64_t key) { cells_[key].push_back(triangle); });
+    const Entry entry{triangle, range.low, box};
+    for_each_cell(range, [&](std::uint64_t key, std::int32_t, std::int32_t, std::int32_t) { cell_for_insert(key).push_back(entry); });
   }
 
   void remove(std::uint32_t triangle) {
     Range& range = ranges_[triangle];
     if (!range.present) return;
-    for_each_cell(range, [&](std::uint64_t key) {
-      auto found = cells_.find(key);
-      if (found == cells_.end()) return;
-      auto& list = found->second;
+    for_each_cell(range, [&](std::uint64_t key, std::int32_t, std::int32_t, std::int32_t) {
+      std::vector<Entry>* found = find_cell(key);
+      if (found == nullptr) return;
+      auto& list = *found;
       for (std::size_t i = 0; i < list.size(); ++i) {
-        if (list[i] == triangle) {
+        if (list[i].triangle == triangle) {
           list[i] = list.back();
           list.pop_back();
           break;
@@ -57,36 +57,67 @@ class TriangleGrid {
     range.present = false;
   }
 
-  // Calls f(triangle) once for every triangle whose bounding box meets the box [low, high]
-  // (the boxes are stored here, so the caller reads no positions for the many that do not).
+  // Calls f(triangle) once for every triangle whose bounding box meets the box [low, high]; the
+  // boxes are rounded outward to single precision, so a few triangles whose exact boxes miss by
+  // a rounding are reported too (every caller tests the triangles it is given exactly).
+  // Each cell's entries carry their boxes, so that the many that miss cost no read elsewhere; a
+  // triangle in several cells is reported only in the cell that holds the low corner of its
+  // box's intersection with the query (max of the two low cells, axis by axis), exactly one.
   template <class Function>
   void for_each_near(const Vector3& low, const Vector3& high, Function&& f) {
-    ++generation_;
     const Range range = cells_of(low, high);
-    for_each_cell(range, [&](std::uint64_t key) {
-      const auto found = cells_.find(key);
-      if (found == cells_.end()) return;
-      for (std::uint32_t triangle : found->second) {
-        if (stamp_[triangle] == generation_) continue;
-        stamp_[triangle] = generation_;
-        const Box& box = boxes_[triangle];
-        if (box.low.x > high.x || box.low.y > high.y || box.low.z > high.z || box.high.x < low.x || box.high.y < low.y ||
-            box.high.z < low.z) {
+    for_each_cell(range, [&](std::uint64_t key, std::int32_t i, std::int32_t j, std::int32_t k) {
+      const std::vector<Entry>* found = find_cell(key);
+      if (found == nullptr) return;
+      for (const Entry& entry : *found) {
+        if (!entry.box.meets(low, high)) continue;
+        if (std::max(entry.low_cell[0], range.low[0]) != i || std::max(entry.low_cell[1], range.low[1]) != j ||
+            std::max(entry.low_cell[2], range.low[2]) != k) {
           continue;
         }
-        f(triangle);
+        if constexpr (std::is_invocable_v<Function, std::uint32_t, const Box&>) {
+          f(entry.triangle, entry.box);
+        } else {
+          f(entry.triangle);
+        }
       }
     });
   }
 
- private:
+  // A stored box, handed to a query's f(triangle, box) when f takes it. Single precision halves
+  // the entries; rounding outward keeps every box containing its triangle.
   struct Box {
-    Vector3 low, high;
+    std::array<float, 3> low{}, high{};
+    Vector3 low_point() const { return {low[0], low[1], low[2]}; }
+    Vector3 high_point() const { return {high[0], high[1], high[2]}; }
+    bool meets(const Vector3& query_low, const Vector3& query_high) const {
+      return !(low[0] > query_high.x || low[1] > query_high.y || low[2] > query_high.z || high[0] < query_low.x ||
+               high[1] < query_low.y || high[2] < query_low.z);
+    }
   };
+
+ private:
   struct Range {
     std::array<std::int32_t, 3> low{}, high{};
     bool present = false;
   };
+  struct Entry {
+    std::uint32_t triangle;
+    std::array<std::int32_t, 3> low_cell;
+    Box box;
+  };
+
+  static Box outward_box(const Vector3& low, const Vector3& high) {
+    Box box;
+    for (int axis = 0; axis < 3; ++axis) {
+      float l = static_cast<float>(low[axis]), h = static_cast<float>(high[axis]);
+      if (static_cast<double>(l) > low[axis]) l = std::nextafter(l, -std::numeric_limits<float>::infinity());
+      if (static_cast<double>(h) < high[axis]) h = std::nextafter(h, std::numeric_limits<float>::infinity());
+      box.low[axis] = l;
+      box.high[axis] = h;
+    }
+    return box;
+  }
 
   Range cells_of(const Vector3& low, const Vector3& high) const {
     Range range;
@@ -107,17 +138,67 @@ class TriangleGrid {
   static void for_each_cell(const Range& range, Function&& f) {
     for (std::int32_t k = range.low[2]; k <= range.high[2]; ++k) {
       for (std::int32_t j = range.low[1]; j <= range.high[1]; ++j) {
-        for (std::int32_t i = range.low[0]; i <= range.high[0]; ++i) f(key_of(i, j, k));
+        for (std::int32_t i = range.low[0]; i <= range.high[0]; ++i) f(key_of(i, j, k), i, j, k);
       }
+    }
+  }
+
+  // The cells: open addressing with linear probing in a power-of-two table at most half full.
+  // Every insertion, removal and query looks cells up, and std::unordered_map's one node per
+  // cell cost a cache miss per lookup. Cells are never removed (an emptied cell keeps its slot),
+  // as the mesh revisits its regions.
+  struct Cell {
+    std::uint64_t key = kNoKey;
+    std::vector<Entry> entries;
+  };
+  static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // key_of uses 63 bits
+
+  std::size_t slot_of(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_); }
+
+  std::vector<Entry>* find_cell(std::uint64_t key) {
+    if (cells_.empty()) return nullptr;
+    const std::size_t mask = cells_.size() - 1;
+    for (std::size_t slot = slot_of(key);; slot = (slot + 1) & mask) {
+      Cell& cell = cells_[slot];
+      if (cell.key == key) return &cell.entries;
+      if (cell.key == kNoKey) return nullptr;
+    }
+  }
+
+  std::vector<Entry>& cell_for_insert(std::uint64_t key) {
+    if (2 * (used_cells_ + 1) > cells_.size()) grow_cells();
+    const std::size_t mask = cells_.size() - 1;
+    for (std::size_t slot = slot_of(key);; slot = (slot + 1) & mask) {
+      Cell& cell = cells_[slot];
+      if (cell.key == key) return cell.entries;
+      if (cell.key == kNoKey) {
+        cell.key = key;
+        ++used_cells_;
+        return cell.entries;
+      }
+    }
+  }
+
+  void grow_cells() {
+    std::vector<Cell> old = std::move(cells_);
+    const std::size_t capacity = old.empty() ? 1024 : 2 * old.size();
+    cells_.assign(capacity, Cell{});
+    shift_ = 64;
+    for (std::size_t c = capacity; c > 1; c >>= 1) --shift_;
+    const std::size_t mask = capacity - 1;
+    for (Cell& cell : old) {
+      if (cell.key == kNoKey) continue;
+      std::size_t slot = slot_of(cell.key);
+      while (cells_[slot].key != kNoKey) slot = (slot + 1) & mask;
+      cells_[slot] = std::move(cell);
     }
   }
 
   double inverse_cell_;
   std::vector<Range> ranges_;
-  std::vector<Box> boxes_;
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t generation_ = 0;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  std::vector<Cell> cells_;
+  std::size_t used_cells_ = 0;
+  int shift_ = 64;
 };
 
 // Whether a set of triangles about to replace some of `mesh`'s would cross anything: one another
@@ -128,14 +209,49 @@ class TriangleGrid {
 template <class Candidate>
 bool crosses_nearby(const std::vector<Candidate>& changed, TriangleGrid& grid, const SurfaceMesh& mesh,
                     const std::vector<std::uint32_t>& excluded) {
+  // A change replaces a fan of triangles that share most of their cells: one query over the box
+  // of the whole fan reads each cell once (a query per triangle read each cell up to six times),
+  // and each triangle found there is then tested against the changed triangles whose boxes it
+  // meets, the same pairs as per-triangle queries would test.
+  constexpr std::size_t kMostChanged = 32;
+  if (changed.empty()) return false;
+  std::array<Vector3, kMostChanged> lows, highs;
+  const std::size_t count = std::min(changed.size(), kMostChanged);
+  Vector3 fan_low = changed[0].points[0], fan_high = changed[0].points[0];
+  for (std::size_t index = 0; index < count; ++index) {
+    const Candidate& k = changed[index];
+    lows[index] = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
+    highs[index] = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
+    fan_low = component_min(fan_low, lows[index]);
+    fan_high = component_max(fan_high, highs[index]);
+  }
   for (std::size_t index = 0; index < changed.size(); ++index) {
     const Candidate& k = changed[index];
     for (std::size_t other = index + 1; other < changed.size(); ++other) {
       if (overlap_beyond_contact(k.points, k.vertices, changed[other].points.data(), changed[other].vertices.data())) return true;
     }
+  }
+  bool crossing = false;
+  grid.for_each_near(fan_low, fan_high, [&](std::uint32_t u, const TriangleGrid::Box& box) {
+    if (crossing) return;
+    // Most triangles of the fan's box meet no changed triangle's box: those cost no read of the mesh.
+    std::uint32_t meets = 0;
+    for (std::size_t index = 0; index < count; ++index) {
+      if (box.meets(lows[index], highs[index])) meets |= 1u << index;
+    }
+    if (meets == 0 || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+    const auto v = mesh.triangle(TriangleId(u));
+    const Vector3 points[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
+    for (std::size_t index = 0; index < count && !crossing; ++index) {
+      if (meets & (1u << index)) crossing = overlap_beyond_contact(changed[index].points, changed[index].vertices, points, v.data());
+    }
+  });
+  if (crossing) return true;
+  // A fan larger than the boxes kept above (valence over 32): its remaining triangles one by one.
+  for (std::size_t index = count; index < changed.size(); ++index) {
+    const Candidate& k = changed[index];
     const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
     const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
-    bool crossing = false;
     grid.for_each_near(low, high, [&](std::uint32_t u) {
       if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
       const auto v = mesh.triangle(TriangleId(u));
