@@ -74,9 +74,8 @@ class Simplifier {
         cos_normal_(std::cos(options.normal_angle_deg * std::acos(-1.0) / 180.0)),
         min_quality_(options.min_quality) {
     build_reference();
-    build_samples();
+    build_samples();  // already in the order sort_samples makes
     build_grid();
-    sort_samples();
   }
 
   void collapse_pass();
@@ -265,14 +264,6 @@ void Simplifier::build_reference() {
 void Simplifier::build_samples() {
   const std::uint32_t vertex_count = mesh_.vertex_slot_count();
   const std::uint32_t triangle_count = mesh_.triangle_slot_count();
-  triangle_first_sample_.assign(triangle_count, kNone);
-  auto attach = [&](const Vector3& p, std::uint32_t t) {
-    const auto s = static_cast<std::uint32_t>(sample_position_.size());
-    sample_position_.push_back(p);
-    sample_triangle_.push_back(t);
-    sample_next_.push_back(triangle_first_sample_[t]);
-    triangle_first_sample_[t] = s;
-  };
   // Each input triangle is sampled on a barycentric grid about ε apart (its corners are the
   // vertex samples): the distance from the input to the result is a minimum over result
   // triangles, so it can peak inside an input triangle that straddles a crease of the result.
@@ -292,17 +283,37 @@ void Simplifier::build_samples() {
     if (other == kNone) return divisions[t];
     return other < t ? 0 : std::max(divisions[t], divisions[other]);
   };
-  // Counted first, so that the arrays are allocated once (growing them copied and page-faulted
-  // each several times over).
-  std::size_t sample_count = vertex_count;
+  // Counted per triangle first, so that every sample is written once at its place: each
+  // triangle's samples contiguous, as sort_samples would leave them (the arrays are allocated
+  // once; growing them copied and page-faulted each several times over, and a sort after the
+  // build cost another pass over all of them).
+  std::vector<std::uint32_t> cursor(triangle_count + 1, 0);
+  for (std::uint32_t v = 0; v < vertex_count; ++v) ++cursor[vertex_hint_[v] + 1];
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const std::size_t n = static_cast<std::size_t>(divisions[t]);
-    sample_count += n == 1 ? 1 : (n - 1) * (n - 2) / 2;
-    for (int edge = 0; edge < 3; ++edge) sample_count += static_cast<std::size_t>(std::max(edge_divisions(t, edge) - 1, 0));
+    std::size_t own = n == 1 ? 1 : (n - 1) * (n - 2) / 2;
+    for (int edge = 0; edge < 3; ++edge) own += static_cast<std::size_t>(std::max(edge_divisions(t, edge) - 1, 0));
+    cursor[t + 1] += static_cast<std::uint32_t>(own);
   }
-  sample_position_.reserve(sample_count);
-  sample_triangle_.reserve(sample_count);
-  sample_next_.reserve(sample_count);
+  for (std::uint32_t t = 0; t < triangle_count; ++t) cursor[t + 1] += cursor[t];
+  const std::size_t sample_count = cursor[triangle_count];
+  sample_position_.resize(sample_count);
+  sample_triangle_.resize(sample_count);
+  sample_next_.resize(sample_count);
+  triangle_first_sample_.assign(triangle_count, kNone);
+  for (std::uint32_t t = 0; t < triangle_count; ++t) {
+    const std::uint32_t first = cursor[t], end = cursor[t + 1];
+    if (first == end) continue;
+    triangle_first_sample_[t] = first;
+    for (std::uint32_t s = first; s < end; ++s) {
+      sample_triangle_[s] = t;
+      sample_next_[s] = s + 1 < end ? s + 1 : kNone;
+    }
+    cursor[t] = end;  // from here on, one past the next sample to write (filled backwards)
+  }
+  // Filled from the end of each triangle's range: the list order is the reverse of the order
+  // the samples are made in, the order the earlier build (prepending to each list) gave.
+  const auto attach = [&](const Vector3& p, std::uint32_t t) { sample_position_[--cursor[t]] = p; };
   for (std::uint32_t v = 0; v < vertex_count; ++v) attach(reference_.positions[v], vertex_hint_[v]);
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     const auto& tri = reference_.triangles[t];
