@@ -1,7 +1,9 @@
 // Tests of the triangle and tetrahedron quality measures on shapes with known values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "anatomesh/verification/quality.h"
@@ -120,6 +122,7 @@ TEST(TetQuality, EmptyMesh) {
 }  // namespace
 }  // namespace anatomesh
 
+#include "anatomesh/core/triangle_geometry.h"
 #include "anatomesh/verification/hausdorff.h"
 
 namespace anatomesh {
@@ -144,6 +147,57 @@ TEST(Hausdorff, IdenticalSurfacesAreAtZeroAndShiftedOnesAtTheShift) {
   EXPECT_GT(shifted.max_mm, 0.15);
   EXPECT_LE(shifted.max_mm, 0.2 + 1e-9);
   EXPECT_GT(shifted.samples_over_tolerance, 0u);
+}
+
+
+// The measurement against brute force: the same barycentric grid on every triangle of each side,
+// each sample's distance the minimum over every triangle of the other side. CGAL's search with
+// the hints of the previous samples must find the same maximum and mean.
+double brute_force_side(const SurfaceMesh& from, const SurfaceMesh& to, double spacing, double& sum, std::size_t& count) {
+  double worst = 0.0;
+  for (std::uint32_t t = 0; t < from.triangle_slot_count(); ++t) {
+    const auto v = from.triangle(TriangleId(t));
+    const Vector3 a = from.position(VertexId(v[0])), b = from.position(VertexId(v[1])), c = from.position(VertexId(v[2]));
+    const double longest = std::sqrt(std::max({squared_norm(b - a), squared_norm(c - b), squared_norm(a - c)}));
+    const int n = std::max(2, static_cast<int>(std::ceil(longest / spacing)));
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        const int k = n - i - j;
+        const Vector3 p = (double(i) / n) * a + (double(j) / n) * b + (double(k) / n) * c;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::uint32_t u = 0; u < to.triangle_slot_count(); ++u) {
+          const auto w = to.triangle(TriangleId(u));
+          nearest = std::min(nearest, squared_distance_to_triangle(p, to.position(VertexId(w[0])), to.position(VertexId(w[1])),
+                                                                   to.position(VertexId(w[2]))));
+        }
+        worst = std::max(worst, std::sqrt(nearest));
+        sum += std::sqrt(nearest);
+        ++count;
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(Hausdorff, MatchesBruteForceOnABumpySphere) {
+  const SurfaceMesh sphere = testing::make_icosphere(3, 10.0);
+  SurfaceMesh bumpy = testing::make_icosphere(2, 10.0);
+  for (std::uint32_t v = 0; v < bumpy.vertex_slot_count(); ++v) {
+    const Vector3 p = bumpy.position(VertexId(v));
+    bumpy.set_position(VertexId(v), (1.0 + 0.03 * std::sin(3.0 * p.x) * std::cos(2.0 * p.y)) * p);
+  }
+  const double spacing = 0.7;
+  const HausdorffReport report = measure_hausdorff(sphere, bumpy, {.sample_spacing_mm = spacing, .tolerance_mm = 0.2});
+  double sum = 0.0;
+  std::size_t count = 0;
+  const double forward = brute_force_side(sphere, bumpy, spacing, sum, count);
+  const double backward = brute_force_side(bumpy, sphere, spacing, sum, count);
+  ASSERT_EQ(report.sample_spacing_mm, spacing);
+  EXPECT_EQ(report.sample_count, count);
+  EXPECT_NEAR(report.from_first_max_mm, forward, 1e-9);
+  EXPECT_NEAR(report.from_second_max_mm, backward, 1e-9);
+  EXPECT_NEAR(report.mean_mm, sum / static_cast<double>(count), 1e-9);
+  EXPECT_GT(report.max_mm, 0.1);  // the bumps are up to 0.3 mm
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ using Triangle = Kernel::Triangle_3;
 using Iterator = std::vector<Triangle>::const_iterator;
 using Primitive = CGAL::AABB_triangle_primitive<Kernel, Iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+using Point_and_primitive_id = Tree::Point_and_primitive_id;
 
 Point to_point(const Vector3& p) { return {p.x, p.y, p.z}; }
 
@@ -68,13 +69,22 @@ SideResult one_side(const std::vector<Triangle>& from, const Tree& tree, double 
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           const Triangle& t = from[i];
           const int n = divisions(t, spacing);
+          // The first sample of a triangle takes CGAL's own hint (its search tree's nearest
+          // sample of the primitives); each next sample, a grid step away, takes the closest point
+          // found for the one before, a point on the primitives as CGAL requires of a hint. The
+          // answer is the exact closest point either way; a near hint only shrinks the search
+          // (the search tree's lookup was a fifth of the measurement's time).
+          Point_and_primitive_id hint;
+          bool has_hint = false;
           for (int a = 0; a <= n; ++a) {
             for (int b = 0; a + b <= n; ++b) {
               const int c = n - a - b;
               const double wa = double(a) / n, wb = double(b) / n, wc = double(c) / n;
               const Point p(wa * t[0].x() + wb * t[1].x() + wc * t[2].x(), wa * t[0].y() + wb * t[1].y() + wc * t[2].y(),
                             wa * t[0].z() + wb * t[1].z() + wc * t[2].z());
-              const double d = std::sqrt(tree.squared_distance(p));
+              hint = has_hint ? tree.closest_point_and_primitive(p, hint) : tree.closest_point_and_primitive(p);
+              has_hint = true;
+              const double d = std::sqrt(CGAL::squared_distance(p, hint.first));
               if (d > result.max_distance) {
                 result.max_distance = d;
                 result.worst = p;
