@@ -133,6 +133,36 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
 INSTANTIATE_TEST_SUITE_P(Metrics, RealBrain, ::testing::Bool(),
                          [](const auto& info) { return std::string(info.param ? "anisotropic" : "isotropic"); });
 
+// The repair pass's two last resorts on a marching-cubes organ, through the config as a user runs
+// it: the frog's liver (label 10, largest component) at 0.5%, with the defaults (corner proximity
+// on). Its ridges run in long chords between corners, where caps lean on a ridge and slivers lie
+// between two ridge lines: measured, 6 caps folded onto their ridge and 34 ridge lines merged,
+// min quality 0.045 (not asserted: issue 5's 0.3 is not met here), every promise kept.
+TEST(RemeshStage, LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged) {
+  const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
+  if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  testing::write_text_file(folder / "case.yaml",
+                           "name: liver\ninput: " + image.string() +
+                               "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
+                               "surface: {labels: [10], largest_component: true}\n"
+                               "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
+  const CommandResult result = run_cli("run case.yaml", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "liver" / "report.json"));
+  const auto& stage = report["stages"].back();
+  ASSERT_EQ(stage["stage"], "remesh");
+  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  EXPECT_GT(stage["remeshing"]["cap_folds"].get<std::size_t>(), 0u);
+  EXPECT_GT(stage["remeshing"]["ridge_merges"].get<std::size_t>(), 0u);
+  const auto& unit = stage["remeshing"]["output_in_metric"];
+  EXPECT_GE(unit["fraction_unit_edges"].get<double>(), 0.95);
+  EXPECT_GE(unit["mean_quality"].get<double>(), 0.9);
+  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), stage["hausdorff"]["bound_mm"].get<double>());
+  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
+  EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
+}
+
 // Corner proximity is on by default; where the points it adds on the smooth support grow a label's
 // area past the stage's 1% bound (the frog's label 4 at 0.5%: +1.57% against the chordal geometric
 // mesh), the stage meshes again without it, says so and keeps its promises. Measured: 653k

@@ -247,12 +247,12 @@ INSTANTIATE_TEST_SUITE_P(Tolerances, RealFemur, ::testing::Values(0.001, 0.005))
 
 // A noisy scan whose ridges at 45° branch and end everywhere: pairs of ridges leave one corner
 // at 1-4°, and the triangles between them were the unit mesh's worst (0.028 at 0.1%). The repair
-// pass merges such lines (collapse_merges_ridge_lines), and folds caps leaning on a ridge onto it
-// (the ridge edge flipped away, the obtuse vertex moved onto the ridge's curve). Measured at
-// 0.1%: min quality 0.198 after 31 ridge merges (the cap folded there before the repair pass's
-// collapses lost their long-edge guard is now collapsed instead); at 0.5%: 0.204 after 43 merges
-// and 1 cap fold (the floor below is 0.15: the worst triangle moves by a few hundredths with any
-// change of the geometric mesh, while without the merges it was 0.028).
+// pass merges such lines (collapse_merges_ridge_lines). Measured at 0.1%: min quality 0.155 after
+// 29 ridge merges; at 0.5%: 0.204 after 38 (the floor below is 0.15: the worst triangle moves by
+// a few hundredths with any change of the geometric mesh, while without the merges it was 0.028;
+// before the simplifier's queue took each edge once, 0.198 and 0.204). The caps this surface
+// folded onto their ridges are gone from its geometric meshes since then; the folds are tested
+// on the frog's liver (RemeshStage.LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged).
 class RealNefertiti : public ::testing::TestWithParam<double> {};
 
 TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
@@ -265,7 +265,6 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
   std::cout << "nefertiti at " << relative << ": " << report.ridge_merge_count << " ridge merges, " << report.cap_fold_count
             << " caps folded, min quality " << report.output_unit_mesh.min_quality << "\n";
   EXPECT_GT(report.ridge_merge_count, 0u);
-  if (relative == 0.005) EXPECT_GT(report.cap_fold_count, 0u);
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.15);
   EXPECT_GE(report.output_unit_mesh.mean_quality, 0.87);
   expect_promises_kept(input, mesh, epsilon);

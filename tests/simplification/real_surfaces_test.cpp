@@ -64,7 +64,8 @@ INSTANTIATE_TEST_SUITE_P(Scans, RealGeometricMesh,
 // A marching-cubes organ (the frog's liver, label 10, largest component, smoothed with the
 // defaults): 151,840 triangles on 1 × 1 × 1.5 mm voxels, the surface of Table I that comes closest
 // to its bound — at 0.1% the result's side measured 0.993 ε (in a bulge between the nodes of a
-// new triangle's grid, which is checked at 0.85 ε). Within ε with no sampling slack.
+// new triangle's grid, which is checked at 0.85 ε), 0.945 ε since the collapse queue holds each
+// edge once. Within ε with no sampling slack.
 TEST(RealGeometricMesh, MarchingCubesLiverStaysWithinEpsilon) {
   const auto path = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/volumes/vtkdata_frog/frogtissue.mhd is absent";

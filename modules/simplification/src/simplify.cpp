@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <optional>
 #include <cmath>
-#include <queue>
 #include <vector>
 
 #include "anatomesh/core/error.h"
@@ -134,12 +133,62 @@ class Simplifier {
   std::vector<Candidate> changed_;
   std::vector<PreparedTriangle> prepared_changed_, prepared_neighbours_;
   std::vector<std::uint32_t> vertex_version_;
+  // One entry per edge (both directions are tried when it comes up), its squared length in
+  // single precision: 16 bytes, against 24 bytes per direction before.
   struct QueueEntry {
-    double squared_length;
+    float squared_length;
     std::uint32_t corner, version_a, version_b;
-    bool operator<(const QueueEntry& other) const { return squared_length > other.squared_length; }
+    // Shortest first; the corner breaks ties, so that the order does not depend on the heap.
+    bool before(const QueueEntry& other) const {
+      return squared_length < other.squared_length || (squared_length == other.squared_length && corner < other.corner);
+    }
   };
-  std::priority_queue<QueueEntry> queue_;
+  // A four-ary min-heap: the queue holds up to a few million entries and a pop walks it from
+  // root to leaf; with four children per node the walk is half as deep, and a node's children
+  // share one cache line (std::priority_queue's pops were a tenth of the run).
+  class EdgeQueue {
+   public:
+    bool empty() const { return entries_.empty(); }
+    void clear() { entries_.clear(); }
+    void push(const QueueEntry& entry) {
+      std::size_t slot = entries_.size();
+      entries_.push_back(entry);
+      while (slot > 0) {
+        const std::size_t parent = (slot - 1) / 4;
+        if (!entry.before(entries_[parent])) break;
+        entries_[slot] = entries_[parent];
+        slot = parent;
+      }
+      entries_[slot] = entry;
+    }
+    QueueEntry pop() {
+      const QueueEntry top = entries_.front();
+      const QueueEntry last = entries_.back();
+      entries_.pop_back();
+      const std::size_t size = entries_.size();
+      if (size == 0) return top;
+      std::size_t slot = 0;
+      for (;;) {
+        const std::size_t first_child = 4 * slot + 1;
+        if (first_child >= size) break;
+        std::size_t best = first_child;
+        const std::size_t end = std::min(first_child + 4, size);
+        for (std::size_t child = first_child + 1; child < end; ++child) {
+          if (entries_[child].before(entries_[best])) best = child;
+        }
+        if (!entries_[best].before(last)) break;
+        entries_[slot] = entries_[best];
+        slot = best;
+      }
+      entries_[slot] = last;
+      return top;
+    }
+
+   private:
+    std::vector<QueueEntry> entries_;
+  };
+  void push_edge(Corner edge);
+  EdgeQueue queue_;
   std::optional<TriangleGrid> grid_;
   std::size_t grid_triangle_count_ = 0;  // alive triangles when the grid was built
 };
@@ -637,35 +686,49 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   return true;
 }
 
+void Simplifier::push_edge(Corner edge) {
+  const VertexId a = mesh_.vertex(M::next(edge)), b = mesh_.vertex(M::prev(edge));
+  queue_.push({static_cast<float>(squared_norm(mesh_.position(a) - mesh_.position(b))), edge.index(), vertex_version_[a.index()],
+               vertex_version_[b.index()]});
+}
+
 void Simplifier::push_edges_around(VertexId v) {
   mesh_.for_each_corner_around(v, [&](Corner c) {
-    // Both edges of this triangle at v, each in the direction that removes the other end.
-    for (Corner edge : {M::prev(c), M::next(c)}) {
-      const VertexId a = mesh_.vertex(M::next(edge)), b = mesh_.vertex(M::prev(edge));
-      queue_.push({squared_norm(mesh_.position(a) - mesh_.position(b)), edge.index(), vertex_version_[a.index()],
-                   vertex_version_[b.index()]});
-    }
+    // Each edge at v once: an inner edge is the one opposite prev(c) in exactly one triangle of
+    // the fan; a boundary edge may be the one opposite next(c) instead.
+    push_edge(M::prev(c));
+    if (!mesh_.opposite(M::next(c)).valid()) push_edge(M::next(c));
   });
 }
 
 void Simplifier::collapse_pass() {
-  queue_ = {};
+  queue_.clear();
   for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
     const Corner corner(c);
     if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
-    const VertexId a = mesh_.vertex(M::next(corner)), b = mesh_.vertex(M::prev(corner));
-    queue_.push({squared_norm(mesh_.position(a) - mesh_.position(b)), c, vertex_version_[a.index()], vertex_version_[b.index()]});
+    const Corner o = mesh_.opposite(corner);
+    if (o.valid() && o.index() < c) continue;  // each edge once
+    push_edge(corner);
   }
   while (!queue_.empty()) {
-    const QueueEntry entry = queue_.top();
-    queue_.pop();
+    const QueueEntry entry = queue_.pop();
     const Corner c(entry.corner);
     if (!mesh_.is_triangle_alive(M::triangle_of(c))) continue;
     const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
     if (vertex_version_[a.index()] != entry.version_a || vertex_version_[b.index()] != entry.version_b) continue;
-    if (squared_norm(mesh_.position(a) - mesh_.position(b)) != entry.squared_length) continue;
-    if (try_collapse(c)) {
-      push_edges_around(b);
+    if (static_cast<float>(squared_norm(mesh_.position(a) - mesh_.position(b))) != entry.squared_length) continue;
+    // a onto b first, then b onto a (the corner across the edge, in the other triangle).
+    VertexId survivor = b;
+    bool collapsed = try_collapse(c);
+    if (!collapsed) {
+      const Corner o = mesh_.opposite(c);
+      if (o.valid() && try_collapse(o)) {
+        collapsed = true;
+        survivor = a;
+      }
+    }
+    if (collapsed) {
+      push_edges_around(survivor);
       if (2 * mesh_.triangle_count() < grid_triangle_count_) {
         build_grid();
         sort_samples();
