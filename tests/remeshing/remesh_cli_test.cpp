@@ -18,6 +18,32 @@ CommandResult run_cli(const std::string& arguments, const std::filesystem::path&
   return testing::run_in_directory(ANATOMESH_CLI, arguments, directory);
 }
 
+// `anatomesh run` on a one-case config in `folder`: `image` through surface, smooth, simplify and
+// remesh, `settings` the stages' keys as YAML lines. The CLI's result and, when it succeeded, the
+// report of the last stage.
+struct CaseRun {
+  CommandResult result;
+  nlohmann::json last_stage;
+};
+CaseRun run_surface_to_remesh_case(const testing::TemporaryDirectory& folder, const std::string& name, const std::filesystem::path& image,
+                                   const std::string& settings) {
+  testing::write_text_file(folder / "case.yaml", "name: " + name + "\ninput: " + image.string() +
+                                                      "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n" + settings);
+  CaseRun run{run_cli("run case.yaml", folder.path()), {}};
+  if (run.result.exit_code == 0) {
+    run.last_stage = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / name / "report.json"))["stages"].back();
+  }
+  return run;
+}
+
+// The promises every remesh stage report below must show kept, read from the report itself.
+void expect_remesh_promises_kept(const nlohmann::json& stage) {
+  ASSERT_EQ(stage["stage"], "remesh");
+  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), stage["hausdorff"]["bound_mm"].get<double>());
+  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
+}
+
 TEST(RemeshCli, WritesTheMeshItsMetricAndTableTwo) {
   testing::TemporaryDirectory folder;
   write_surface(testing::make_torus(48, 16, 3.0, 1.0), folder / "torus.stl");
@@ -109,24 +135,17 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
-  testing::write_text_file(folder / "case.yaml",
-                           "name: brain\ninput: " + image.string() +
-                               "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
-                               "surface: {threshold: 80, largest_component: true}\n"
-                               "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001, anisotropic: " +
-                               std::string(anisotropic ? "true" : "false") + "}\n");
-  const CommandResult result = run_cli("run case.yaml", folder.path());
-  ASSERT_EQ(result.exit_code, 0) << result.output;
-  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "brain" / "report.json"));
-  const auto& stage = report["stages"].back();
-  ASSERT_EQ(stage["stage"], "remesh");
-  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  const CaseRun run = run_surface_to_remesh_case(folder, "brain", image,
+                                                 "surface: {threshold: 80, largest_component: true}\n"
+                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001, anisotropic: " +
+                                                     std::string(anisotropic ? "true" : "false") + "}\n");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
+  const auto& stage = run.last_stage;
+  expect_remesh_promises_kept(stage);
   EXPECT_EQ(stage["remeshing"]["anisotropic"].get<bool>(), anisotropic);
   const auto& unit = stage["remeshing"]["output_in_metric"];
   EXPECT_GE(unit["fraction_unit_edges"].get<double>(), anisotropic ? 0.94 : 0.95);
   EXPECT_GE(unit["mean_quality"].get<double>(), anisotropic ? 0.88 : 0.9);
-  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), stage["hausdorff"]["bound_mm"].get<double>());
-  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
   EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
 }
 
@@ -142,24 +161,17 @@ TEST(RemeshStage, LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged) {
   const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
-  testing::write_text_file(folder / "case.yaml",
-                           "name: liver\ninput: " + image.string() +
-                               "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
-                               "surface: {labels: [10], largest_component: true}\n"
-                               "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
-  const CommandResult result = run_cli("run case.yaml", folder.path());
-  ASSERT_EQ(result.exit_code, 0) << result.output;
-  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "liver" / "report.json"));
-  const auto& stage = report["stages"].back();
-  ASSERT_EQ(stage["stage"], "remesh");
-  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  const CaseRun run = run_surface_to_remesh_case(folder, "liver", image,
+                                                 "surface: {labels: [10], largest_component: true}\n"
+                                                 "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
+  const auto& stage = run.last_stage;
+  expect_remesh_promises_kept(stage);
   EXPECT_GT(stage["remeshing"]["cap_folds"].get<std::size_t>(), 0u);
   EXPECT_GT(stage["remeshing"]["ridge_merges"].get<std::size_t>(), 0u);
   const auto& unit = stage["remeshing"]["output_in_metric"];
   EXPECT_GE(unit["fraction_unit_edges"].get<double>(), 0.95);
   EXPECT_GE(unit["mean_quality"].get<double>(), 0.9);
-  EXPECT_LE(stage["hausdorff"]["max_mm"].get<double>(), stage["hausdorff"]["bound_mm"].get<double>());
-  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
   EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
 }
 
@@ -171,21 +183,15 @@ TEST(RemeshStage, FrogFallsBackWithoutCornerProximityWhenALabelAreaGrows) {
   const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
-  testing::write_text_file(folder / "case.yaml",
-                           "name: frog\ninput: " + image.string() +
-                               "\nstages: [surface, smooth, simplify, remesh]\noutput_directory: out\n"
-                               "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
-  const CommandResult result = run_cli("run case.yaml", folder.path());
-  ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find("meshing again without corner proximity"), std::string::npos) << result.output;
-  const auto report = nlohmann::json::parse(testing::read_text_file(folder.path() / "out" / "frog" / "report.json"));
-  const auto& stage = report["stages"].back();
-  ASSERT_EQ(stage["stage"], "remesh");
-  EXPECT_TRUE(stage["promises_kept"].get<bool>());
+  const CaseRun run =
+      run_surface_to_remesh_case(folder, "frog", image, "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
+  EXPECT_NE(run.result.output.find("meshing again without corner proximity"), std::string::npos) << run.result.output;
+  const auto& stage = run.last_stage;
+  expect_remesh_promises_kept(stage);
   ASSERT_TRUE(stage.contains("corner_proximity_fallback"));
   EXPECT_NE(stage["corner_proximity_fallback"].get<std::string>().find("label 4 area"), std::string::npos);
   EXPECT_FALSE(stage["remeshing"]["corner_proximity"].get<bool>());
-  EXPECT_EQ(stage["checks"]["self_intersecting_pairs"].get<std::size_t>(), 0u);
 }
 
 // Issue 5's last promise on a marching-cubes organ, through the command line as a user chains it:
@@ -197,7 +203,7 @@ TEST(RemeshCli, RealBrainComputationalMeshGoesIntoTetGen) {
   const auto image = testing::shared_data("volumes/vtkdata_avg152T1_RL_nifti.nii.gz");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
-  for (const std::string command :
+  for (const std::string& command :
        {"surface " + image.string() + " --threshold 80 --largest-component -o raw.ply", std::string("smooth raw.ply -o smooth.ply"),
         std::string("simplify smooth.ply -o geometric.ply --hausdorff-relative 0.001"),
         std::string("remesh geometric.ply -o computational.mesh --hausdorff-relative 0.001 --corner-proximity")}) {
