@@ -125,9 +125,10 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
 // iso-surface at 80 (largest component), smoothed, simplified and remeshed at 0.1% through the
 // pipeline, isotropic and anisotropic. The stage itself fails on a broken promise (distance,
 // crossings, topology, label areas); the unit-mesh figures asserted are the (isotropic).
-// Measured isotropic: 95.8% unit edges, mean quality 0.926, 0.93 ε; anisotropic: 94.9%, 0.900,
-// 0.93 ε (it measured 1.03 ε before the remesher checked the input's samples at 0.85 ε instead
-// of 0.9 ε). The minimum quality (0.02-0.04, in the deep sulcal creases) is not asserted.
+// Measured (seventh session) isotropic: 96.6% unit edges, mean quality 0.930, min 0.089;
+// anisotropic: 96.2%, 0.914, min 0.144 (the anisotropic distance measured 1.03 ε before the
+// remesher checked the input's samples at 0.85 ε instead of 0.9 ε). The minimum quality (0.02-0.14
+// over the sessions, in the deep sulcal creases) is not asserted.
 class RealBrain : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
