@@ -209,54 +209,44 @@ class TriangleGrid {
 template <class Candidate>
 bool crosses_nearby(const std::vector<Candidate>& changed, TriangleGrid& grid, const SurfaceMesh& mesh,
                     const std::vector<std::uint32_t>& excluded) {
-  // A change replaces a fan of triangles that share most of their cells: one query over the box
-  // of the whole fan reads each cell once (a query per triangle read each cell up to six times),
-  // and each triangle found there is then tested against the changed triangles whose boxes it
-  // meets, the same pairs as per-triangle queries would test.
-  constexpr std::size_t kMostChanged = 32;
-  if (changed.empty()) return false;
-  std::array<Vector3, kMostChanged> lows, highs;
-  const std::size_t count = std::min(changed.size(), kMostChanged);
-  Vector3 fan_low = changed[0].points[0], fan_high = changed[0].points[0];
-  for (std::size_t index = 0; index < count; ++index) {
-    const Candidate& k = changed[index];
-    lows[index] = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
-    highs[index] = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
-    fan_low = component_min(fan_low, lows[index]);
-    fan_high = component_max(fan_high, highs[index]);
-  }
   for (std::size_t index = 0; index < changed.size(); ++index) {
     const Candidate& k = changed[index];
     for (std::size_t other = index + 1; other < changed.size(); ++other) {
       if (overlap_beyond_contact(k.points, k.vertices, changed[other].points.data(), changed[other].vertices.data())) return true;
     }
   }
-  bool crossing = false;
-  grid.for_each_near(fan_low, fan_high, [&](std::uint32_t u, const TriangleGrid::Box& box) {
-    if (crossing) return;
-    // Most triangles of the fan's box meet no changed triangle's box: those cost no read of the mesh.
-    std::uint32_t meets = 0;
+  // A change replaces a fan of triangles that share most of their cells: one query over the box
+  // of the whole fan reads each cell once (a query per triangle read each cell up to six times),
+  // and each triangle found there is then tested against the changed triangles whose boxes it
+  // meets, the same pairs as per-triangle queries would test. A fan of more than 32 triangles
+  // (the bits of one mask) is taken 32 at a time.
+  constexpr std::size_t kChunk = 32;
+  std::array<Vector3, kChunk> lows, highs;
+  for (std::size_t first = 0; first < changed.size(); first += kChunk) {
+    const std::size_t count = std::min(changed.size() - first, kChunk);
+    Vector3 fan_low = changed[first].points[0], fan_high = changed[first].points[0];
     for (std::size_t index = 0; index < count; ++index) {
-      if (box.meets(lows[index], highs[index])) meets |= 1u << index;
+      const Candidate& k = changed[first + index];
+      lows[index] = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
+      highs[index] = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
+      fan_low = component_min(fan_low, lows[index]);
+      fan_high = component_max(fan_high, highs[index]);
     }
-    if (meets == 0 || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
-    const auto v = mesh.triangle(TriangleId(u));
-    const Vector3 points[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
-    for (std::size_t index = 0; index < count && !crossing; ++index) {
-      if (meets & (1u << index)) crossing = overlap_beyond_contact(changed[index].points, changed[index].vertices, points, v.data());
-    }
-  });
-  if (crossing) return true;
-  // A fan larger than the boxes kept above (valence over 32): its remaining triangles one by one.
-  for (std::size_t index = count; index < changed.size(); ++index) {
-    const Candidate& k = changed[index];
-    const Vector3 low = component_min(component_min(k.points[0], k.points[1]), k.points[2]);
-    const Vector3 high = component_max(component_max(k.points[0], k.points[1]), k.points[2]);
-    grid.for_each_near(low, high, [&](std::uint32_t u) {
-      if (crossing || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
+    bool crossing = false;
+    grid.for_each_near(fan_low, fan_high, [&](std::uint32_t u, const TriangleGrid::Box& box) {
+      if (crossing) return;
+      // Most triangles of the fan's box meet no changed triangle's box: those cost no read of the mesh.
+      std::uint32_t meets = 0;
+      for (std::size_t index = 0; index < count; ++index) {
+        if (box.meets(lows[index], highs[index])) meets |= 1u << index;
+      }
+      if (meets == 0 || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
       const auto v = mesh.triangle(TriangleId(u));
       const Vector3 points[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
-      crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
+      for (std::size_t index = 0; index < count && !crossing; ++index) {
+        const Candidate& k = changed[first + index];
+        if (meets & (1u << index)) crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
+      }
     });
     if (crossing) return true;
   }
