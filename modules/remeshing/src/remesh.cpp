@@ -599,7 +599,11 @@ class Remesher {
     attempted_.resize(slots, 0);
   }
 
-  bool try_split(Corner c, double quality_floor = kSplitQualityFloor);
+  // The new point at `fraction` of the edge from vertex(next(c)) to vertex(prev(c)) (along the
+  // line's curve on a feature line, else the support's point nearest that point of the chord).
+  bool try_split(Corner c, double quality_floor = kSplitQualityFloor, double fraction = 0.5);
+  // Repair pass: the edge of t cut where the pieces are predicted best, when that is not its middle.
+  bool try_split_off_centre(TriangleId t);
   // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
   bool try_collapse(Corner c, bool merge_ridge_lines = false);
   // A cap whose long edge is a ridge between two line vertices, its obtuse smooth vertex nearly on
@@ -608,7 +612,8 @@ class Remesher {
   bool try_fold_cap_onto_line(TriangleId t);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v);
-  bool try_relocate_on_line(VertexId v);
+  // To `fraction` of the line's path between v's two line neighbours (the middle by default).
+  bool try_relocate_on_line(VertexId v, double fraction = 0.5);
   // The common end of both moves: v (whose ball is ball_) to moved_to with its new metric, normal
   // and hint, under every check; on refusal v keeps what it had.
   bool try_move(VertexId v, const Vector3& moved_to, const Value& metric, const Vector3& normal, std::uint32_t hint,
@@ -665,7 +670,7 @@ class Remesher {
 };
 
 template <class Kind>
-bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
+bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction) {
   operation_ = 0;
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c)), x0 = mesh_.vertex(c);
   const Corner o = mesh_.opposite(c);
@@ -674,13 +679,13 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
   CurveLocation location;
   const bool on_line = edge & kFeatureEdgeTags;
   if (on_line) {
-    // The middle of the line between a and b, on the reference's edge curves.
+    // The point at `fraction` of the line between a and b, on the reference's edge curves.
     if (!curve_[a.index()].vertex.valid() && !curve_[a.index()].edge.valid()) {
       refuse(RemeshRefusal::kFeature);
       return false;
     }
     if ((!curve_[b.index()].vertex.valid() && !curve_[b.index()].edge.valid()) ||
-        !curves_.midpoint(curve_[a.index()], curve_[b.index()], location)) {
+        !curves_.point_along(curve_[a.index()], curve_[b.index()], fraction, location)) {
       refuse(RemeshRefusal::kFeature);
       return false;
     }
@@ -692,10 +697,10 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
     pending_normal_ = Vector3{};
   } else {
     // From a smooth end's triangle (a feature end's may be across a ridge), else a global search.
-    const Vector3 middle = 0.5 * (mesh_.position(a) + mesh_.position(b));
-    const ClosestPoint closest = has_normal(a.index())   ? support_.closest_point(middle, TriangleId(hint_[a.index()]))
-                                 : has_normal(b.index()) ? support_.closest_point(middle, TriangleId(hint_[b.index()]))
-                                                         : support_.closest_point(middle);
+    const Vector3 on_chord = (1.0 - fraction) * mesh_.position(a) + fraction * mesh_.position(b);
+    const ClosestPoint closest = has_normal(a.index())   ? support_.closest_point(on_chord, TriangleId(hint_[a.index()]))
+                                 : has_normal(b.index()) ? support_.closest_point(on_chord, TriangleId(hint_[b.index()]))
+                                                         : support_.closest_point(on_chord);
     position = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
     pending_metric_ = metric_at(closest.on_support);
     pending_hint_ = closest.on_support.triangle.index();
@@ -742,6 +747,54 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor) {
   update_grid(old_triangles_, changed_);
   ++splits;
   return true;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_split_off_centre(TriangleId t) {
+  // Where two ridges leave a corner at a narrow angle, the triangle between them has its corner's
+  // angle fixed by the lines, and its best shape is the isosceles one: cut the longer ridge at the
+  // shorter one's length from the corner. Likewise a cap is cut at its apex's foot. Each edge of t
+  // is tried at the points that make one piece isosceles or cut at an apex's foot, predicted on
+  // the chord (Euclidean shapes), best first; try_split then checks the real pieces. Measured
+  // (CORNER_PROXIMITY=1 METRIC_FACTOR=0.5 bench/remesh_table 0.001): the MNI brain's worst
+  // triangle 0.089 → 0.114, triangles below 0.3 35 → 33; Nefertiti 7 → 6.
+  struct Cut {
+    double predicted;
+    int edge;
+    double fraction;
+  };
+  std::array<Cut, 18> cuts{};
+  int count = 0;
+  const double current = quality_of(t);
+  for (int i = 0; i < 3; ++i) {
+    const Corner c = M::corner(t, i);
+    const Corner o = mesh_.opposite(c);
+    const Vector3 &pa = mesh_.position(mesh_.vertex(M::next(c))), &pb = mesh_.position(mesh_.vertex(M::prev(c)));
+    const double ab = distance(pa, pb);
+    if (!(ab > 0.0)) continue;
+    for (const Corner apex_corner : {c, o}) {
+      if (!apex_corner.valid()) continue;
+      const Vector3& apex = mesh_.position(mesh_.vertex(apex_corner));
+      for (const double f : {distance(pa, apex) / ab, 1.0 - distance(pb, apex) / ab, dot(apex - pa, pb - pa) / (ab * ab)}) {
+        const double fraction = std::clamp(f, 0.15, 0.85);
+        if (std::fabs(fraction - 0.5) < 0.05) continue;  // the middle: the plain split, tried before
+        const Vector3 m = (1.0 - fraction) * pa + fraction * pb;
+        double predicted = 1.0;
+        for (const Corner side : {c, o}) {
+          if (!side.valid()) continue;
+          const Vector3& x = mesh_.position(mesh_.vertex(side));
+          const Vector3 &p = mesh_.position(mesh_.vertex(M::next(side))), &q = mesh_.position(mesh_.vertex(M::prev(side)));
+          predicted = std::min({predicted, triangle_quality(x, p, m), triangle_quality(x, m, q)});
+        }
+        if (predicted > current) cuts[count++] = {predicted, i, fraction};
+      }
+    }
+  }
+  std::sort(cuts.begin(), cuts.begin() + count, [](const Cut& x, const Cut& y) { return x.predicted > y.predicted; });
+  for (int k = 0; k < std::min(count, 3); ++k) {
+    if (try_split(M::corner(t, cuts[k].edge), current, cuts[k].fraction)) return true;
+  }
+  return false;
 }
 
 template <class Kind>
@@ -998,7 +1051,7 @@ bool Remesher<Kind>::try_move(VertexId v, const Vector3& moved_to, const Value& 
 }
 
 template <class Kind>
-bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
+bool Remesher<Kind>::try_relocate_on_line(VertexId v, double fraction) {
   operation_ = 3;
   const std::uint8_t tags = mesh_.vertex_tags(v);
   if ((tags & kFixedVertexTags) || !(tags & kLineVertexTags)) return false;
@@ -1023,7 +1076,7 @@ bool Remesher<Kind>::try_relocate_on_line(VertexId v) {
   const CurveLocation& first = curve_[ends[0].index()];
   const CurveLocation& second = curve_[ends[1].index()];
   if ((!first.edge.valid() && !first.vertex.valid()) || (!second.edge.valid() && !second.vertex.valid())) return false;
-  if (!curves_.midpoint(first, second, target)) return false;
+  if (!curves_.point_along(first, second, fraction, target)) return false;
   const Vector3 moved_to = within_flat_envelope(position_at(target), curves_.triangle_near(target));
   const Vector3 p = mesh_.position(v);
   if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
@@ -1153,7 +1206,16 @@ std::size_t Remesher<Kind>::repair_pass() {
     for (int i = 0; i < 3 && !repaired; ++i) {
       if (!mesh_.is_triangle_alive(TriangleId(t))) break;
       const VertexId corner_vertex = mesh_.vertex(M::corner(TriangleId(t), i));
-      repaired = mesh_.vertex_tags(corner_vertex) & kLineVertexTags ? try_relocate_on_line(corner_vertex) : try_relocate(corner_vertex);
+      if (mesh_.vertex_tags(corner_vertex) & kLineVertexTags) {
+        // Off the middle too: a line vertex next to a corner may do best nearer one end. Measured
+        // at 0.5% (bench/remesh_table, corner proximity): triangles below 0.3 on the frog liver
+        // 19 → 15 (anisotropic 26 → 21), the brain's anisotropic worst 0.059 → 0.099.
+        for (const double fraction : {0.5, 0.35, 0.65, 0.2, 0.8}) {
+          if ((repaired = try_relocate_on_line(corner_vertex, fraction))) break;
+        }
+      } else {
+        repaired = try_relocate(corner_vertex);
+      }
     }
     // Insertion: split the longest edge (on a feature line, at the line's curve) when no new
     // triangle is worse than the ones it cuts — the way out where corners and ridges leave nothing
@@ -1173,6 +1235,7 @@ std::size_t Remesher<Kind>::repair_pass() {
       // this triangle's quality is the floor.
       repaired = try_split(M::corner(TriangleId(t), longest), quality_of(TriangleId(t)));
     }
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t));
     if (repaired) ++done;
   }
   return done;
