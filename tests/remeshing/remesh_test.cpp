@@ -99,6 +99,30 @@ TEST(Remesh, KeepsCornersAndRidgesOfACube) {
   expect_promises_kept(input, mesh, 0.01);
 }
 
+// A tall, leaning tetrahedron with flat faces, in a uniform metric: three ridges meet at its apex
+// at 12.7°, 16.6° and 16.7°, and the ridges have different lengths. Every promise holds and the
+// four corners stay. The shapes are not yet what the sphere and the cube reach: measured (eighth
+// session) min quality 0.11-0.32 and 92% unit edges over sizes 0.5-2 mm, with hundreds of splits
+// refused by the crossing guard near the narrow apex, where the faces are a fraction of a
+// millimetre apart. The bounds below are those figures, so that a regression fails here; the
+// issue's 0.3 floor is open on this shape (docs/benchmarks.md).
+TEST(Remesh, LeaningTetrahedronWithANarrowApexKeepsItsPromises) {
+  const std::vector<Vector3> points{{0.0, 0.0, 0.0}, {7.0, 0.0, 0.0}, {2.0, 5.0, 0.0}, {4.0, 1.0, 24.0}};
+  const std::vector<TriangleVertices> triangles{{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  const SurfaceMesh input = SurfaceMesh::from_triangles(points, triangles, {1, 1, 1, 1}, "leaning tetrahedron");
+  for (const double size : {0.7, 1.0, 1.5}) {
+    SCOPED_TRACE("size " + std::to_string(size));
+    SurfaceMesh mesh = input;
+    RemeshReport report;
+    remesh(mesh, uniform_metric(mesh, size), {.hausdorff = 0.05}, &report);
+    EXPECT_EQ(report.features.corner_vertex_count, 4u);
+    EXPECT_GE(report.output_unit_mesh.min_quality, 0.1);
+    EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.9);
+    EXPECT_GE(report.output_unit_mesh.mean_quality, 0.85);
+    expect_promises_kept(input, mesh, 0.05);
+  }
+}
+
 TEST(Remesh, KeepsTheBoundaryOfAnOpenSheet) {
   SurfaceMesh mesh = testing::make_grid(20, 20, 0.5);  // 10 mm square of 0.5 mm cells, open
   const SurfaceMesh input = mesh;
