@@ -102,7 +102,7 @@ TEST(Remesh, KeepsCornersAndRidgesOfACube) {
 // A tall, leaning tetrahedron with flat faces, in a uniform metric: three ridges meet at its apex
 // at 12.7°, 16.6° and 16.7°, and the ridges have different lengths. Every promise holds and the
 // four corners stay. The shapes are not yet what the sphere and the cube reach: measured (eighth
-// session) min quality 0.11-0.32 and 92% unit edges over sizes 0.5-2 mm, with hundreds of splits
+// session) min quality 0.10-0.32 and 88-94% unit edges over sizes 0.5-2 mm, with hundreds of splits
 // refused by the crossing guard near the narrow apex, where the faces are a fraction of a
 // millimetre apart. The bounds below are those figures, so that a regression fails here; the
 // issue's 0.3 floor is open on this shape (docs/benchmarks.md).

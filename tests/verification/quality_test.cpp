@@ -149,7 +149,6 @@ TEST(Hausdorff, IdenticalSurfacesAreAtZeroAndShiftedOnesAtTheShift) {
   EXPECT_GT(shifted.samples_over_tolerance, 0u);
 }
 
-
 // The measurement against brute force: the same barycentric grid on every triangle of each side,
 // each sample's distance the minimum over every triangle of the other side. CGAL's search with
 // the hints of the previous samples must find the same maximum and mean.

@@ -83,7 +83,7 @@ bool FeatureCurves::walk(VertexId at, Corner previous, const CurveLocation& to, 
   return false;
 }
 
-bool FeatureCurves::point_along(const CurveLocation& from, const CurveLocation& to, double fraction, CurveLocation& middle, int max_edges) {
+bool FeatureCurves::point_along(const CurveLocation& from, const CurveLocation& to, double fraction, CurveLocation& point, int max_edges) {
   best_.clear();
   double best_length = std::numeric_limits<double>::infinity();
   const auto consider = [&] {
@@ -126,14 +126,14 @@ bool FeatureCurves::point_along(const CurveLocation& from, const CurveLocation& 
   double remaining = fraction * best_length;
   for (const Segment& s : best_) {
     if (remaining <= s.length || &s == &best_.back()) {
-      const double fraction = s.length > 0.0 ? std::min(1.0, remaining / s.length) : 0.0;
-      const double t = s.t_from + fraction * (s.t_to - s.t_from);
+      const double along_segment = s.length > 0.0 ? std::min(1.0, remaining / s.length) : 0.0;
+      const double t = s.t_from + along_segment * (s.t_to - s.t_from);
       if (t <= 0.0) {
-        middle = {Corner::invalid(), 0.0, start_vertex(s.edge)};
+        point = {Corner::invalid(), 0.0, start_vertex(s.edge)};
       } else if (t >= 1.0) {
-        middle = {Corner::invalid(), 0.0, end_vertex(s.edge)};
+        point = {Corner::invalid(), 0.0, end_vertex(s.edge)};
       } else {
-        middle = {s.edge, t, VertexId()};
+        point = {s.edge, t, VertexId()};
       }
       return true;
     }

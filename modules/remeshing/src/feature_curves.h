@@ -1,6 +1,6 @@
 // The feature lines of the reference (geometric) mesh as chains of edge curves, so that the
-// remesher can place a point on a line between two of its vertices: the midpoint of the path along
-// the line, by chord length. The closest point of the support cannot do this: above a concave
+// remesher can place a point on a line between two of its vertices: a given fraction of the path
+// along the line, by chord length (its middle for most splits and moves). The closest point of the support cannot do this: above a concave
 // ridge (a valley) the nearest support point lies on one of the two sheets, not on the crease.
 #pragma once
 
@@ -26,13 +26,10 @@ class FeatureCurves {
  public:
   explicit FeatureCurves(const SurfaceMesh& reference);
 
-  // The middle of the path along the feature lines from `from` to `to` (the shorter one when
-  // both directions arrive), walking through vertices with exactly two feature edges that are not
-  // corners. False when no path of at most `max_edges` edges joins them.
-  bool midpoint(const CurveLocation& from, const CurveLocation& to, CurveLocation& middle, int max_edges = 4096) {
-    return point_along(from, to, 0.5, middle, max_edges);
-  }
-  // The point at `fraction` (0 at `from`, 1 at `to`) of the length of that path.
+  // The point at `fraction` (0 at `from`, 1 at `to`) of the length of the path along the feature
+  // lines from `from` to `to` (the shorter one when both directions arrive), walking through
+  // vertices with exactly two feature edges that are not corners. False when no path of at most
+  // `max_edges` edges joins them.
   bool point_along(const CurveLocation& from, const CurveLocation& to, double fraction, CurveLocation& point, int max_edges = 4096);
 
   // The reference triangle next to a location, a start for closest-point searches.

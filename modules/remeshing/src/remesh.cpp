@@ -777,7 +777,7 @@ bool Remesher<Kind>::try_split_off_centre(TriangleId t) {
       const Vector3& apex = mesh_.position(mesh_.vertex(apex_corner));
       for (const double f : {distance(pa, apex) / ab, 1.0 - distance(pb, apex) / ab, dot(apex - pa, pb - pa) / (ab * ab)}) {
         const double fraction = std::clamp(f, 0.15, 0.85);
-        if (std::fabs(fraction - 0.5) < 0.05) continue;  // the middle: the plain split, tried before
+        if (std::fabs(fraction - 0.5) < 0.05) continue;  // near the middle: left to the plain split
         const Vector3 m = (1.0 - fraction) * pa + fraction * pb;
         double predicted = 1.0;
         for (const Corner side : {c, o}) {
