@@ -100,12 +100,11 @@ TEST(Remesh, KeepsCornersAndRidgesOfACube) {
 }
 
 // A tall, leaning tetrahedron with flat faces, in a uniform metric: three ridges meet at its apex
-// at 12.7°, 16.6° and 16.7°, and the ridges have different lengths. Every promise holds and the
-// four corners stay. The shapes are not yet what the sphere and the cube reach: measured (eighth
-// session) min quality 0.10-0.32 and 88-94% unit edges over sizes 0.5-2 mm, with hundreds of splits
-// refused by the crossing guard near the narrow apex, where the faces are a fraction of a
-// millimetre apart. The bounds below are those figures, so that a regression fails here; the
-// issue's 0.3 floor is open on this shape (docs/benchmarks.md).
+// at 12.7°, 16.6° and 16.7°, and the ridges have different lengths. Every promise holds, the four
+// corners stay, and the quality floor of 0.3 holds: the worst triangle is the one at the
+// apex between the ridges 12.7° apart (an isosceles triangle with that apex angle has quality
+// 0.37). Until the crossing guard took nearly coplanar points as coplanar, it refused hundreds of
+// splits on the flat faces, as crossings of two triangles of one fan, and the minimum was 0.10.
 TEST(Remesh, LeaningTetrahedronWithANarrowApexKeepsItsPromises) {
   const std::vector<Vector3> points{{0.0, 0.0, 0.0}, {7.0, 0.0, 0.0}, {2.0, 5.0, 0.0}, {4.0, 1.0, 24.0}};
   const std::vector<TriangleVertices> triangles{{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
@@ -116,9 +115,10 @@ TEST(Remesh, LeaningTetrahedronWithANarrowApexKeepsItsPromises) {
     RemeshReport report;
     remesh(mesh, uniform_metric(mesh, size), {.hausdorff = 0.05}, &report);
     EXPECT_EQ(report.features.corner_vertex_count, 4u);
-    EXPECT_GE(report.output_unit_mesh.min_quality, 0.1);
+    EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
     EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.9);
-    EXPECT_GE(report.output_unit_mesh.mean_quality, 0.85);
+    EXPECT_GE(report.output_unit_mesh.mean_quality, 0.88);
+    EXPECT_EQ(report.refusal_counts[static_cast<std::size_t>(RemeshRefusal::kSelfIntersection)], 0u);
     expect_promises_kept(input, mesh, 0.05);
   }
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "anatomesh/core/triangle_geometry.h"
 
@@ -32,6 +33,55 @@ TEST(TriangleGeometry, SegmentTriangleCasesIncludingTouching) {
   EXPECT_TRUE(segment_meets_triangle({0.2, 0.2, 0}, {0.4, 0.4, 0}, a, b, c));    // coplanar, inside
   EXPECT_FALSE(segment_meets_triangle({3, 0, 0}, {4, 0, 0}, a, b, c));           // on the line of ab, beyond b
   EXPECT_TRUE(segment_meets_triangle({2, 0, 0}, {4, 0, 0}, a, b, c));            // on that line, touching b
+}
+
+// A fan on a tilted flat face (a face of the leaning tetrahedron of the remesher's test), its
+// points made by interpolation, so off the plane by rounding only. Triangles of the fan that
+// share only its centre never cross, and the opposite-edge test must not take the noise of the
+// orientations among nearly coplanar points for a crossing: it did for 2 of these 44 pairs, and
+// the remesher's guard refused 767 splits on that tetrahedron. A triangle turned over
+// onto its neighbours in the plane still crosses them, and so does one pierced from above.
+TEST(TriangleGeometry, FanOnATiltedFlatFaceDoesNotCrossItself) {
+  const Vector3 a{0, 0, 0}, b{7, 0, 0}, c{4, 1, 24};
+  const auto on_face = [&](double s, double t) { return a + s * (b - a) + t * (c - a); };
+  const double pi = std::acos(-1.0);
+  const int ring_size = 11;
+  const std::uint32_t centre = 0;
+  std::vector<Vector3> points{on_face(0.31, 0.27)};
+  for (int k = 0; k < ring_size; ++k) {
+    const double angle = 2.0 * pi * (k + 0.13 * std::sin(3.7 * k)) / ring_size;
+    points.push_back(on_face(0.31 + 0.07 * std::cos(angle), 0.27 + 0.013 * std::sin(angle)));
+  }
+  const auto fan_triangle = [&](int k) {
+    const std::uint32_t first = 1 + static_cast<std::uint32_t>(k % ring_size), second = 1 + static_cast<std::uint32_t>((k + 1) % ring_size);
+    return std::pair{std::array<Vector3, 3>{points[centre], points[first], points[second]}, std::array<std::uint32_t, 3>{centre, first, second}};
+  };
+  int false_crossings = 0, pairs = 0;
+  for (int k = 0; k < ring_size; ++k) {
+    for (int m = k + 2; m < ring_size; ++m) {
+      if ((m + 1) % ring_size == k) continue;  // neighbours share an edge
+      const auto [first, first_vertices] = fan_triangle(k);
+      const auto [second, second_vertices] = fan_triangle(m);
+      false_crossings += overlap_beyond_contact(first, first_vertices, second.data(), second_vertices.data());
+      ++pairs;
+    }
+  }
+  EXPECT_EQ(pairs, 44);
+  EXPECT_EQ(false_crossings, 0);
+  // Turned over: centre, ring point 2 and a point between ring points 4 and 5, which covers the
+  // fan's triangles 2 and 3 in the plane.
+  const auto [covered, covered_vertices] = fan_triangle(3);
+  const std::array<Vector3, 3> turned{points[centre], points[3], 0.5 * (points[5] + points[6])};
+  const std::array<std::uint32_t, 3> turned_vertices{centre, 3, 100};
+  EXPECT_TRUE(overlap_beyond_contact(turned, turned_vertices, covered.data(), covered_vertices.data()));
+  // Pierced: a triangle from the centre whose far edge passes through fan triangle 6 off the plane.
+  const auto [pierced, pierced_vertices] = fan_triangle(6);
+  const Vector3 normal = normalized(cross(b - a, c - a));
+  const Vector3 inside = (points[centre] + points[7] + points[8]) / 3.0;
+  const std::array<Vector3, 3> piercing{points[centre], inside + 0.01 * normal + 0.001 * (points[2] - points[centre]),
+                                        inside - 0.01 * normal - 0.001 * (points[2] - points[centre])};
+  const std::array<std::uint32_t, 3> piercing_vertices{centre, 101, 102};
+  EXPECT_TRUE(overlap_beyond_contact(piercing, piercing_vertices, pierced.data(), pierced_vertices.data()));
 }
 
 // The prepared distance must equal the general routine, inside, beyond edges and beyond

@@ -50,11 +50,13 @@ struct Reference {
   // Triangles prepared for distance queries, contiguous: the walks read them in the innermost loop.
   std::vector<PreparedTriangle> prepared;
 
+  // Unit normals, computed once: the normal cone at a feature vertex reads those of all its input
+  // triangles for every triangle of every candidate (computing them there was a tenth of the run
+  // on the frog's label map).
+  std::vector<Vector3> unit_normals;
+
   double squared_distance(const Vector3& p, std::uint32_t t) const { return prepared[t].squared_distance(p); }
-  Vector3 triangle_normal(std::uint32_t t) const {
-    const auto& v = triangles[t];
-    return normalized(cross(positions[v[1]] - positions[v[0]], positions[v[2]] - positions[v[0]]));
-  }
+  const Vector3& triangle_normal(std::uint32_t t) const { return unit_normals[t]; }
 };
 
 // A candidate change, described as triangles with their new corner positions, before any commit.
@@ -63,6 +65,38 @@ struct Candidate {
   std::array<std::uint32_t, 3> vertices;
   std::array<Vector3, 3> points;
 };
+
+// Which edges of a change's triangles the result-to-input envelope check samples: the new ones,
+// each once. An edge is new when it has the moved vertex at an end (a collapse's survivor, a
+// relocated vertex) or when two of the changed triangles share it (a flip's diagonal, a spoke of
+// a fan). Any other edge keeps both its ends in place, is already in the mesh, and was sampled at
+// a step of at most ε when the triangle that made it passed the check. Sampling it again would
+// only test it at other points of a similar step: on the surfaces of Table I that never changed
+// the measured distance, and it was a third of the points (docs/benchmarks.md). The remesher
+// samples every edge again: there, skipping the old ones raised the measured distance of the frog
+// liver at 0.1% from 0.93 ε to 1.00 ε. `masks[k]` gets bit i for the edge opposite corner i of
+// changed[k]; `edges` is scratch; `moved` matches no vertex for a flip.
+void new_edges_to_sample(const std::vector<Candidate>& changed, std::uint32_t moved, std::vector<std::uint8_t>& masks,
+                         std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+  edges.clear();
+  for (const Candidate& k : changed) {
+    for (int corner = 0; corner < 3; ++corner) {
+      const std::uint32_t u = k.vertices[(corner + 1) % 3], w = k.vertices[(corner + 2) % 3];
+      edges.emplace_back(std::min(u, w), std::max(u, w));
+    }
+  }
+  masks.assign(changed.size(), 0);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto edge = edges[e];
+    bool first = true, shared = false;
+    for (std::size_t other = 0; other < edges.size(); ++other) {
+      if (other == e || edges[other] != edge) continue;
+      shared = true;
+      if (other < e) first = false;
+    }
+    if (first && (shared || edge.first == moved || edge.second == moved)) masks[e / 3] |= static_cast<std::uint8_t>(1u << (e % 3));
+  }
+}
 
 class Simplifier {
  public:
@@ -97,7 +131,9 @@ class Simplifier {
   // the triangles after the operation, `neighbours` unchanged triangles samples may move to.
   bool check_shapes(const std::vector<Candidate>& changed, double old_min_quality);
   bool normal_cone_holds(VertexId v, const Vector3& unit_normal) const;
-  bool check_surface_envelope(const std::vector<Candidate>& changed);
+  // `moved` is the vertex the change moves or makes (none for a flip): only new edges are
+  // sampled besides the interiors (new_edges_to_sample).
+  bool check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved);
   // The first triangle within ε of p among `changed` (the one at index `own` first), then
   // `neighbours`; kNone when there is none. Needs prepared_changed_ for `changed`.
   std::uint32_t covering_triangle(const Vector3& p, std::size_t own, const std::vector<Candidate>& changed,
@@ -131,6 +167,8 @@ class Simplifier {
   // Workspace, reused so the hot loops do not allocate.
   std::vector<std::uint32_t> ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
   std::vector<Candidate> changed_;
+  std::vector<std::uint8_t> edge_masks_;  // check_surface_envelope's
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edge_scratch_;
   std::vector<PreparedTriangle> prepared_changed_, prepared_neighbours_;
   std::vector<std::uint32_t> vertex_version_;
   // One entry per edge (both directions are tried when it comes up), its squared length in
@@ -268,10 +306,13 @@ void Simplifier::build_reference() {
   reference_.neighbours.resize(triangle_count);
   reference_.vertex_normals.assign(vertex_count, Vector3{});
   reference_.prepared.resize(triangle_count);
+  reference_.unit_normals.resize(triangle_count);
   for (std::uint32_t t = 0; t < triangle_count; ++t) {
     reference_.triangles[t] = mesh_.triangle(TriangleId(t));
     const auto& v = reference_.triangles[t];
     reference_.prepared[t] = PreparedTriangle(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
+    reference_.unit_normals[t] =
+        normalized(cross(reference_.positions[v[1]] - reference_.positions[v[0]], reference_.positions[v[2]] - reference_.positions[v[0]]));
     const Vector3 weighted = mesh_.triangle_normal_unnormalized(TriangleId(t));
     for (int i = 0; i < 3; ++i) {
       const Corner o = mesh_.opposite(M::corner(TriangleId(t), i));
@@ -522,18 +563,23 @@ bool Simplifier::normal_cone_holds(VertexId v, const Vector3& unit_normal) const
   return dot(unit_normal, vertex_normal_[v.index()]) >= cos_normal_;
 }
 
-bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed) {
-  for (const Candidate& k : changed) {
+bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved) {
+  new_edges_to_sample(changed, moved, edge_masks_, edge_scratch_);
+  for (std::size_t index = 0; index < changed.size(); ++index) {
+    const Candidate& k = changed[index];
     const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
                                                squared_norm(k.points[0] - k.points[2])}));
     // Grid step about ε along the longest edge, between 2 and 8 divisions; the verification's
     // much denser sampling of the result measures what this grid misses.
     const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
+    const std::uint8_t mask = edge_masks_[index];
     std::uint32_t hint = vertex_hint_[k.vertices[0]];
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; i + j <= n; ++j) {
         const int l = n - i - j;
         if (i == n || j == n || l == n) continue;  // the corners are vertices, checked when placed
+        // On an edge (one weight zero): sampled only where it is new, and once.
+        if ((i == 0 && !(mask & 1u)) || (j == 0 && !(mask & 2u)) || (l == 0 && !(mask & 4u))) continue;
         const Vector3 p = (static_cast<double>(i) * k.points[0] + static_cast<double>(j) * k.points[1] +
                            static_cast<double>(l) * k.points[2]) / static_cast<double>(n);
         if (!within_epsilon_of_reference(p, hint)) {
@@ -669,7 +715,7 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   gather_ball(b, neighbour_triangles_);
   std::erase_if(neighbour_triangles_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
   if (!check_input_envelope(ball_, changed_, neighbour_triangles_)) return false;
-  if (!check_surface_envelope(changed_)) return false;
+  if (!check_surface_envelope(changed_, b.index())) return false;
   if (!check_self_intersection(changed_, ball_)) return false;
   commit_samples();
   update_grid(changed_, t0, t1);
@@ -687,6 +733,12 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
 }
 
 void Simplifier::push_edge(Corner edge) {
+  // An edge that the feature rule forbids to collapse either way is not queued: on the frog's
+  // label map (25 labels, 617 components) such edges were popped 1.4 million times, each a walk
+  // through a heap of millions, only to be refused twice. The rule reads the tags of the edge and
+  // of its ends; a collapse changes none but those of the survivor's edges, which are queued again.
+  const Corner opposite = mesh_.opposite(edge);
+  if (!collapse_keeps_features(mesh_, edge) && !(opposite.valid() && collapse_keeps_features(mesh_, opposite))) return;
   const VertexId a = mesh_.vertex(M::next(edge)), b = mesh_.vertex(M::prev(edge));
   queue_.push({static_cast<float>(squared_norm(mesh_.position(a) - mesh_.position(b))), edge.index(), vertex_version_[a.index()],
                vertex_version_[b.index()]});
@@ -766,7 +818,7 @@ bool Simplifier::try_flip(Corner corner, double required_gain) {
     if (!check_shapes(changed_, before)) return false;
     old_triangles_ = {t0.index(), t1.index()};
     neighbour_triangles_.clear();
-    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_) || !check_surface_envelope(changed_)) return false;
+    if (!check_input_envelope(old_triangles_, changed_, neighbour_triangles_) || !check_surface_envelope(changed_, kNone)) return false;
     if (!check_self_intersection(changed_, old_triangles_)) return false;
     commit_samples();
     update_grid(changed_, TriangleId::invalid(), TriangleId::invalid());
@@ -846,7 +898,7 @@ void Simplifier::relocation_pass() {
     vertex_hint_[vi] = hint;
     neighbour_triangles_.clear();
     if (!check_shapes(changed_, old_min_quality) || !check_input_envelope(ball_, changed_, neighbour_triangles_) ||
-        !check_surface_envelope(changed_) || !check_self_intersection(changed_, ball_)) {
+        !check_surface_envelope(changed_, vi) || !check_self_intersection(changed_, ball_)) {
       vertex_normal_[vi] = saved_normal;
       vertex_hint_[vi] = saved_hint;
       continue;

@@ -171,11 +171,20 @@ inline double orientation(const Vector3& a, const Vector3& b, const Vector3& c, 
 
 // Whether the closed segment pq meets the closed triangle abc, touching included.
 inline bool segment_meets_triangle(const Vector3& p, const Vector3& q, const Vector3& a, const Vector3& b, const Vector3& c) {
-  const double op = orientation(a, b, c, p), oq = orientation(a, b, c, q);
+  const Vector3 normal = cross(b - a, c - a);
+  double op = dot(normal, p - a), oq = dot(normal, q - a);
+  // An end within a relative 1e-10 of the triangle's size from its plane is in the plane. Points
+  // of a flat face made by projections and interpolations lie off it by rounding only, and the
+  // signs of orientations among nearly coplanar points are noise: two triangles of one fan on a
+  // flat face (one shared vertex) were taken for crossing, and on a tetrahedron's faces the
+  // remesher's guard refused 767 of its splits. Exact zeros (voxel lattices) stay exact.
+  const double scale = std::max({squared_norm(b - a), squared_norm(c - a), squared_norm(p - a), squared_norm(q - a)});
+  const double tolerance = 1e-10 * norm(normal) * std::sqrt(scale);
+  if (std::abs(op) <= tolerance) op = 0.0;
+  if (std::abs(oq) <= tolerance) oq = 0.0;
   if ((op > 0.0 && oq > 0.0) || (op < 0.0 && oq < 0.0)) return false;
   if (op == 0.0 && oq == 0.0) {
     // In the triangle's plane: drop the axis of the normal's largest component and decide in 2D.
-    const Vector3 normal = cross(b - a, c - a);
     const int drop = std::abs(normal.x) >= std::abs(normal.y) && std::abs(normal.x) >= std::abs(normal.z) ? 0
                      : std::abs(normal.y) >= std::abs(normal.z)                                         ? 1
                                                                                                        : 2;
