@@ -51,8 +51,8 @@ struct Reference {
   std::vector<PreparedTriangle> prepared;
 
   // Unit normals, computed once: the normal cone at a feature vertex reads those of all its input
-  // triangles for every triangle of every candidate (computing them there was a tenth of the run
-  // on the frog's label map).
+  // triangles for every triangle of every candidate (the shape checks, which computed them
+  // there, were 8% of a profile of the frog's label map).
   std::vector<Vector3> unit_normals;
 
   double squared_distance(const Vector3& p, std::uint32_t t) const { return prepared[t].squared_distance(p); }
@@ -734,8 +734,8 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
 
 void Simplifier::push_edge(Corner edge) {
   // An edge that the feature rule forbids to collapse either way is not queued: on the frog's
-  // label map (25 labels, 617 components) such edges were popped 1.4 million times, each a walk
-  // through a heap of millions, only to be refused twice. The rule reads the tags of the edge and
+  // label map (25 labels, 617 components) such edges were popped about a million times, each a
+  // walk through a heap of millions, only to be refused twice (feature refusals 2.85M → 0.83M). The rule reads the tags of the edge and
   // of its ends; a collapse changes none but those of the survivor's edges, which are queued again.
   const Corner opposite = mesh_.opposite(edge);
   if (!collapse_keeps_features(mesh_, edge) && !(opposite.valid() && collapse_keeps_features(mesh_, opposite))) return;
