@@ -5,17 +5,22 @@
 // quality, self-intersections, per-label area change.
 // Usage: remesh_table RELATIVE_EPSILON FILE...   (images become surfaces as in simplify_table)
 // ANISOTROPIC=1 remeshes in the anisotropic metric; CORNER_PROXIMITY=1 bounds corner sizes (remesh.corner_proximity); GEOMETRIC=0 remeshes the input as it is;
-// SAVE=DIR writes DIR/<argument index>.mesh and .sol.
+// SAVE=DIR writes DIR/<argument index>.mesh and .sol. DIAGNOSE_LENGTHS=1 counts the edges shorter
+// than 1/√2 or longer than √2 in the output metric by the tags of their ends (s smooth, l on a
+// feature line, c corner, j corner where three or more feature lines meet) and the edge's own
+// kind (plain, ridge, label interface, boundary).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <algorithm>
+#include <array>
 #include <map>
 #include <string>
 
 #include "bench_input.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/core/triangle_geometry.h"
+#include "anatomesh/metric/metric_operations.h"
 #include <cmath>
 #include "anatomesh/mesh_io/solution_io.h"
 #include "anatomesh/metric/geometric_metric.h"
@@ -135,6 +140,35 @@ int main(int argc, char** argv) {
             ++shown;
           }
         }
+      }
+      if (std::getenv("DIAGNOSE_LENGTHS")) {
+        // A corner is 'j' where three or more feature edges meet (a junction), else 'c' (a line
+        // turning sharply, or ending).
+        const auto kind = [&](VertexId v) {
+          const std::uint8_t tags = mesh.vertex_tags(v);
+          if (!(tags & kVertexCorner)) return (tags & (kVertexRidge | kVertexBoundary)) ? 'l' : 's';
+          int feature_edges = 0;
+          mesh.for_each_corner_around(v, [&](Corner around) {
+            feature_edges += (mesh.edge_tags(SurfaceMesh::prev(around)) & kFeatureEdgeTags) != 0;
+            if (!mesh.opposite(SurfaceMesh::next(around)).valid()) feature_edges += 1;
+          });
+          return feature_edges >= 3 ? 'j' : 'c';
+        };
+        std::map<std::string, std::array<std::size_t, 2>> counts;  // short, long
+        for (std::uint32_t c = 0; c < 3 * mesh.triangle_slot_count(); ++c) {
+          const Corner corner(c);
+          if (!mesh.is_triangle_alive(SurfaceMesh::triangle_of(corner))) continue;
+          const Corner opposite = mesh.opposite(corner);
+          if (opposite.valid() && opposite.index() < c) continue;
+          const VertexId a = mesh.vertex(SurfaceMesh::next(corner)), b = mesh.vertex(SurfaceMesh::prev(corner));
+          const double length = edge_length(mesh.position(a), mesh.position(b), result.metrics[a.index()], result.metrics[b.index()]);
+          if (length >= std::sqrt(0.5) && length <= std::sqrt(2.0)) continue;
+          std::string key{std::min(kind(a), kind(b)), std::max(kind(a), kind(b))};
+          const std::uint8_t edge_tags = mesh.edge_tags(corner);
+          key += !(edge_tags & kFeatureEdgeTags) ? " plain" : (edge_tags & kEdgeLabelInterface) ? " interface" : (edge_tags & kEdgeBoundary) ? " boundary" : " ridge";
+          ++counts[key][length > 1.0 ? 1 : 0];
+        }
+        for (const auto& [key, count] : counts) std::fprintf(stderr, "  edges %s: %zu short, %zu long\n", key.c_str(), count[0], count[1]);
       }
       if (std::getenv("DIAGNOSE_QUALITY")) {
         for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
