@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
           const VertexId a = mesh.vertex(SurfaceMesh::next(corner)), b = mesh.vertex(SurfaceMesh::prev(corner));
           const double length = edge_length(mesh.position(a), mesh.position(b), result.metrics[a.index()], result.metrics[b.index()]);
           if (length >= std::sqrt(0.5) && length <= std::sqrt(2.0)) continue;
-          std::string key{std::min(kind(a), kind(b)), std::max(kind(a), kind(b))};
+          const char kind_a = kind(a), kind_b = kind(b);
+          std::string key{std::min(kind_a, kind_b), std::max(kind_a, kind_b)};
           const std::uint8_t edge_tags = mesh.edge_tags(corner);
           key += !(edge_tags & kFeatureEdgeTags) ? " plain" : (edge_tags & kEdgeLabelInterface) ? " interface" : (edge_tags & kEdgeBoundary) ? " boundary" : " ridge";
           ++counts[key][length > 1.0 ? 1 : 0];

@@ -72,7 +72,7 @@ struct Candidate {
 // a fan). Any other edge keeps both its ends in place, is already in the mesh, and was sampled at
 // a step of at most ε when the triangle that made it passed the check. Sampling it again would
 // only test it at other points of a similar step: on the surfaces of Table I that never changed
-// the measured distance, and it was a third of the points (docs/benchmarks.md). The remesher
+// the measured distance, and it was 29% of the points on the MNI brain at 0.1%. The remesher
 // samples every edge again: there, skipping the old ones raised the measured distance of the frog
 // liver at 0.1% from 0.93 ε to 1.00 ε. `masks[k]` gets bit i for the edge opposite corner i of
 // changed[k]; `edges` is scratch; `moved` matches no vertex for a flip.
@@ -311,9 +311,8 @@ void Simplifier::build_reference() {
     reference_.triangles[t] = mesh_.triangle(TriangleId(t));
     const auto& v = reference_.triangles[t];
     reference_.prepared[t] = PreparedTriangle(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2])));
-    reference_.unit_normals[t] =
-        normalized(cross(reference_.positions[v[1]] - reference_.positions[v[0]], reference_.positions[v[2]] - reference_.positions[v[0]]));
     const Vector3 weighted = mesh_.triangle_normal_unnormalized(TriangleId(t));
+    reference_.unit_normals[t] = normalized(weighted);
     for (int i = 0; i < 3; ++i) {
       const Corner o = mesh_.opposite(M::corner(TriangleId(t), i));
       reference_.neighbours[t][i] = o.valid() ? M::triangle_of(o).index() : kNone;
@@ -735,8 +734,9 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
 void Simplifier::push_edge(Corner edge) {
   // An edge that the feature rule forbids to collapse either way is not queued: on the frog's
   // label map (25 labels, 617 components) such edges were popped about a million times, each a
-  // walk through a heap of millions, only to be refused twice (feature refusals 2.85M → 0.83M). The rule reads the tags of the edge and
-  // of its ends; a collapse changes none but those of the survivor's edges, which are queued again.
+  // walk through a heap of millions, only to be refused twice (feature refusals 2.85M → 0.83M).
+  // The rule reads the tags of the edge and of its ends; a collapse changes none but those of the
+  // survivor's edges, which are queued again.
   const Corner opposite = mesh_.opposite(edge);
   if (!collapse_keeps_features(mesh_, edge) && !(opposite.valid() && collapse_keeps_features(mesh_, opposite))) return;
   const VertexId a = mesh_.vertex(M::next(edge)), b = mesh_.vertex(M::prev(edge));
