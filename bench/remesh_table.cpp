@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
           const Vector3 p[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
           const double q = triangle_quality(p[0], p[1], p[2]);
           if (q >= 0.3) continue;
-          std::fprintf(stderr, "  bad %u q %.3f tags %d %d %d edges %d %d %d lengths %.3f %.3f %.3f mm\n", t, q, mesh.vertex_tags(VertexId(v[0])),
+          std::fprintf(stderr, "  bad %u q %.3f tags %d %d %d edges %d %d %d lengths %.4g %.4g %.4g mm\n", t, q, mesh.vertex_tags(VertexId(v[0])),
                        mesh.vertex_tags(VertexId(v[1])), mesh.vertex_tags(VertexId(v[2])), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 0)),
                        mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 1)), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 2)),
                        anatomesh::distance(p[1], p[2]), anatomesh::distance(p[2], p[0]), anatomesh::distance(p[0], p[1]));

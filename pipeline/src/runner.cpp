@@ -414,6 +414,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                                {"relocations", report.relocation_count},
                                {"ridge_merges", report.ridge_merge_count},
                                {"cap_folds", report.cap_fold_count},
+                               {"middle_collapses", report.middle_collapse_count},
                                {"refusals", refusals},
                                {"features", to_json(report.features)},
                                {"input_in_metric", to_json(report.input_unit_mesh)},

@@ -231,8 +231,11 @@ TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
 }
 
 // The chain the remesh stage runs, in the library: the geometric mesh of `path` at `relative`
-// (returned in `input`), its geometric metric for ε/2, the unit mesh at ε (in `mesh`).
-RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double relative, SurfaceMesh& input, SurfaceMesh& mesh) {
+// (returned in `input`), its geometric metric for ε/2, the unit mesh at ε (in `mesh`). With
+// `as_the_pipeline`, the metric also takes the remesh stage's defaults: the corners' proximity
+// sizes and feature lines at remesh.line_tolerance (0.25) × ε.
+RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double relative, SurfaceMesh& input, SurfaceMesh& mesh,
+                                   bool as_the_pipeline = false) {
   mesh = read_surface(path);
   simplify(mesh, {.hausdorff_relative = relative});
   mesh.compact();
@@ -240,6 +243,10 @@ RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double rel
   const double epsilon = relative * mesh.bounding_box_diagonal();
   MetricOptions metric_options;
   metric_options.hausdorff = 0.5 * epsilon;
+  if (as_the_pipeline) {
+    metric_options.corner_proximity = true;
+    metric_options.line_hausdorff = 0.25 * epsilon;
+  }
   RemeshReport report;
   remesh(mesh, compute_metric(mesh, metric_options), {.hausdorff = epsilon}, &report);
   return report;
@@ -295,6 +302,22 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tolerances, RealNefertiti, ::testing::Values(0.001, 0.005));
+
+// A range scan's needles on a smooth, noisy surface: at 0.1% the worst triangle had a short edge
+// between two smooth vertices that neither end could take (the far end left the envelope both
+// ways), and it stayed at 0.296. Both ends going to the support's point between them repairs it.
+TEST(RealBunny, NeedlesOnASmoothScanAreCollapsedToTheirMiddle) {
+  const auto path = testing::shared_data("surfaces/stanford_bunny_zipper.ply");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/stanford_bunny_zipper.ply is absent";
+  SurfaceMesh input, mesh;
+  const RemeshReport report = remesh_geometric_mesh(path, 0.001, input, mesh, true);
+  std::cout << "bunny at 0.001: " << report.middle_collapse_count << " middle collapses, min quality "
+            << report.output_unit_mesh.min_quality << "\n";
+  EXPECT_GT(report.middle_collapse_count, 0u);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
+  expect_promises_kept(input, mesh, report.hausdorff_mm);
+}
 
 }  // namespace
 }  // namespace anatomesh

@@ -192,7 +192,7 @@ class Remesher {
     return field;
   }
 
-  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0;
+  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0, middle_collapses = 0;
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
@@ -610,6 +610,7 @@ class Remesher {
   // that edge: the edge is flipped away and the vertex moved onto the line's curve at its foot,
   // where it joins the line (the two cap edges become the ridge). Repair pass only.
   bool try_fold_cap_onto_line(TriangleId t);
+  bool try_collapse_to_middle(Corner c);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v);
   // To `fraction` of the line's path between v's two line neighbours (the middle by default).
@@ -853,6 +854,79 @@ bool Remesher<Kind>::try_collapse(Corner c, bool merge_ridge_lines) {
       if (v.valid()) mark_merged_feature_vertex(mesh_, v);
     }
   }
+  return true;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_collapse_to_middle(Corner c) {
+  // Repair only: both ends of an edge between two smooth vertices go to the point of the support
+  // between them. A needle's short edge is refused both ways when the far end would take the
+  // triangles around it out of the envelope; each end moving half the way often stays within it.
+  operation_ = 1;
+  const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+  if ((mesh_.vertex_tags(a) | mesh_.vertex_tags(b)) & (kFixedVertexTags | kLineVertexTags)) return false;
+  if (!collapse_keeps_features(mesh_, c)) {
+    refuse(RemeshRefusal::kFeature);
+    return false;
+  }
+  if (check_collapse(mesh_, c) != TopologyRefusal::kNone) {
+    refuse(RemeshRefusal::kTopology);
+    return false;
+  }
+  const TriangleId t0 = M::triangle_of(c);
+  const Corner o = mesh_.opposite(c);
+  const TriangleId t1 = o.valid() ? M::triangle_of(o) : TriangleId::invalid();
+  const ClosestPoint closest =
+      support_.closest_point(0.5 * (mesh_.position(a) + mesh_.position(b)), TriangleId(hint_[a.index()]));
+  const Vector3 middle = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
+  gather_ball(a, ball_);
+  gather_ball(b, others_);
+  old_triangles_ = ball_;
+  for (std::uint32_t t : others_) {
+    if (TriangleId(t) != t0 && TriangleId(t) != t1) old_triangles_.push_back(t);
+  }
+  double old_min_quality = 1.0;
+  std::size_t old_below_floor = 0;
+  for (std::uint32_t t : old_triangles_) {
+    const double q = quality_of(TriangleId(t));
+    old_min_quality = std::min(old_min_quality, q);
+    old_below_floor += q < min_quality_ ? 1 : 0;
+  }
+  const double cone = cone_of(old_triangles_);  // before b takes its new normal
+  // The survivor b takes the middle's metric, normal and support triangle for the checks.
+  const Value saved_metric = metric_[b.index()];
+  const Vector3 saved_normal = normal_[b.index()];
+  const std::uint32_t saved_hint = hint_[b.index()];
+  metric_[b.index()] = metric_at(closest.on_support);
+  normal_[b.index()] = closest.on_support.normal;
+  hint_[b.index()] = closest.on_support.triangle.index();
+  changed_.clear();
+  for (std::uint32_t t : ball_) {
+    if (TriangleId(t) != t0 && TriangleId(t) != t1) changed_.push_back(candidate_of(TriangleId(t), b, middle, a));
+  }
+  for (std::uint32_t t : others_) {
+    if (TriangleId(t) != t0 && TriangleId(t) != t1) changed_.push_back(candidate_of(TriangleId(t), b, middle));
+  }
+  // Fewer triangles below the floor than before, not only a better worst one: the move touches
+  // two balls, and trading one sliver for two thin triangles is no repair (the brain at 0.1%:
+  // triangles below 0.3, 41 -> 44 without this rule).
+  std::size_t new_below_floor = 0;
+  for (const Candidate& k : changed_) new_below_floor += quality_of(k) < min_quality_ ? 1 : 0;
+  const std::vector<std::uint32_t> no_others;
+  if (changed_.empty() || new_below_floor >= old_below_floor || !check_shapes(changed_, std::min(min_quality_, old_min_quality)) ||
+      !check_surface(changed_, b.index(), nullptr, cone) || !check_input(old_triangles_, changed_, no_others) ||
+      !check_crossings(changed_, old_triangles_)) {
+    metric_[b.index()] = saved_metric;
+    normal_[b.index()] = saved_normal;
+    hint_[b.index()] = saved_hint;
+    return false;
+  }
+  commit_samples(old_triangles_, changed_, no_others);
+  update_grid(old_triangles_, changed_);
+  collapse_edge(mesh_, c);
+  mesh_.set_position(b, middle);
+  ++collapses;
+  ++middle_collapses;
   return true;
 }
 
@@ -1195,6 +1269,7 @@ std::size_t Remesher<Kind>::repair_pass() {
       const Corner o = mesh_.opposite(c);
       repaired = try_collapse(c) || (o.valid() && try_collapse(o));
     }
+    for (int i = 0; i < 3 && !repaired; ++i) repaired = try_collapse_to_middle(M::corner(TriangleId(t), i));
     // Then the collapses that merge the two ridge lines a sliver lies between, and a cap folded
     // onto the ridge it leans on.
     for (int i = 0; i < 3 && !repaired; ++i) {
@@ -1296,6 +1371,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   report.collapse_count = remesher.collapses;
   report.ridge_merge_count = remesher.ridge_merges;
   report.cap_fold_count = remesher.caps_folded;
+  report.middle_collapse_count = remesher.middle_collapses;
   report.flip_count = remesher.flips;
   report.relocation_count = remesher.relocations;
   report.refusal_counts = remesher.refusals;

@@ -93,6 +93,9 @@ struct RemeshReport {
   // Repair-pass caps whose long ridge edge was flipped away, their obtuse vertex moved onto the
   // ridge's curve (counted in flip_count too).
   std::size_t cap_fold_count = 0;
+  // Repair-pass collapses of an edge between two smooth vertices onto the point of the support
+  // between them, where neither end could take the other (counted in collapse_count too).
+  std::size_t middle_collapse_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusal_counts{};
   FeatureReport features;
   UnitMeshReport input_unit_mesh;   // the input in its metric
