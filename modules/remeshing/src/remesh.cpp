@@ -1350,7 +1350,11 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
     }
   }
   remesher.collapse_long_edge = kRepairCollapseLongEdge;
-  for (int round = 0; round < 3; ++round) {
+  // Until a round repairs nothing: a repair can leave a thin triangle next to it (each new
+  // triangle only better than the worst it replaces) that the next round takes. Ten rounds, not
+  // three: triangles below 0.3 over the 28 rows of the default tables 194 -> 185 (the brain at
+  // 0.1% 41 -> 35), no row worse; every surface measured had settled by the eighth.
+  for (int round = 0; round < 10; ++round) {
     if (remesher.repair_pass() == 0) break;
   }
   remesher.relocation_pass();
