@@ -612,7 +612,7 @@ class Remesher {
   bool try_fold_cap_onto_line(TriangleId t);
   bool try_collapse_to_middle(Corner c);
   bool try_flip(Corner c, double required_gain);
-  bool try_relocate(VertexId v);
+  bool try_relocate(VertexId v, TriangleId toward = TriangleId::invalid());
   // To `fraction` of the line's path between v's two line neighbours (the middle by default).
   bool try_relocate_on_line(VertexId v, double fraction = 0.5);
   // The common end of both moves: v (whose ball is ball_) to moved_to with its new metric, normal
@@ -1037,7 +1037,7 @@ bool Remesher<Kind>::try_flip(Corner c, double required_gain) {
 }
 
 template <class Kind>
-bool Remesher<Kind>::try_relocate(VertexId v) {
+bool Remesher<Kind>::try_relocate(VertexId v, TriangleId toward) {
   operation_ = 3;
   if (mesh_.vertex_tags(v) & (kFixedVertexTags | kLineVertexTags)) return false;
   gather_ball(v, ball_);
@@ -1045,12 +1045,16 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
   const Vector3& n = normal_[v.index()];
   const Value& metric = metric_[v.index()];
   // The optimal position in the metric: the mean of the points that would make each triangle of
-  // the ball equilateral in v's metric over its opposite edge (in the tangent plane).
+  // the ball equilateral in v's metric over its opposite edge (in the tangent plane); with
+  // `toward`, that triangle's point alone.
   Vector3 target;
   double old_min_quality = 1.0;
+  std::size_t contributions = 0;
   const SymmetricMatrix3 tensor = Kind::to_tensor(metric);
   for (std::uint32_t t : ball_) {
     old_min_quality = std::min(old_min_quality, quality_of(TriangleId(t)));
+    if (toward.valid() && TriangleId(t) != toward) continue;
+    ++contributions;
     const auto tri = mesh_.triangle(TriangleId(t));
     int slot = 0;
     while (tri[slot] != v.index()) ++slot;
@@ -1064,7 +1068,8 @@ bool Remesher<Kind>::try_relocate(VertexId v) {
     if (!(ee > 0.0) || !(ww > 0.0)) return false;
     target += 0.5 * (q1 + q2) + (0.8660254037844386 * std::sqrt(ee / ww)) * w;
   }
-  target = target / static_cast<double>(ball_.size());
+  if (contributions == 0) return false;
+  target = target / static_cast<double>(contributions);
   target = target - dot(target - p, n) * n;
   // A cheap first look, in the tangent plane with v's metric: most vertices of a settled mesh do
   // not gain, and the projection onto the support costs more than this.
@@ -1289,7 +1294,11 @@ std::size_t Remesher<Kind>::repair_pass() {
           if ((repaired = try_relocate_on_line(corner_vertex, fraction))) break;
         }
       } else {
-        repaired = try_relocate(corner_vertex);
+        // The ball's optimal position first; then the one that makes this triangle equilateral
+        // (the mean of the ball's ideal points can leave the worst one as it is). Measured over
+        // the 28 rows of the default tables: triangles below 0.3, 185 -> 180 (the brain at 0.5%
+        // 25 -> 18, at 0.1% 35 -> 37), worst triangles unchanged.
+        repaired = try_relocate(corner_vertex) || try_relocate(corner_vertex, TriangleId(t));
       }
     }
     // Insertion: split the longest edge (on a feature line, at the line's curve) when no new
