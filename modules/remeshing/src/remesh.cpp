@@ -1359,14 +1359,28 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
     }
   }
   remesher.collapse_long_edge = kRepairCollapseLongEdge;
-  // Until a round repairs nothing: a repair can leave a thin triangle next to it (each new
-  // triangle only better than the worst it replaces) that the next round takes. Ten rounds, not
-  // three: triangles below 0.3 over the 28 rows of the default tables 194 -> 185 (the brain at
-  // 0.1% 41 -> 35), no row worse; every surface measured had settled by the eighth.
-  for (int round = 0; round < 10; ++round) {
-    if (remesher.repair_pass() == 0) break;
+  // The polish: repair rounds until one repairs nothing, then a flip pass and a relocation pass
+  // over the whole mesh, and again until neither the repairs nor the flips change anything (four
+  // cycles at most: every surface measured had settled by the fourth). A repair can leave a thin
+  // triangle next to it (each new triangle only better than the worst it replaces) that the next
+  // round takes, and the flips and moves after the repairs free triangles that no repair could
+  // reach. Measured over the 28 rows of the default tables (bench/remesh_table,
+  // CORNER_PROXIMITY=1 METRIC_FACTOR=0.5, both tolerances, isotropic and anisotropic), triangles
+  // below 0.3: three repair rounds and one relocation pass 194; ten rounds 185 (with the
+  // relocation toward the triangle's own ideal point 180); with the flip pass 176; four cycles
+  // 148. No row got worse; the hip at 0.5% went 0.283 -> 0.301, the brain at 0.5% 0.089 -> 0.144,
+  // the anisotropic liver at 0.5% 0.036 -> 0.080.
+  for (int cycle = 0; cycle < 4; ++cycle) {
+    std::size_t changes = 0;
+    for (int round = 0; round < 10; ++round) {
+      const std::size_t repaired = remesher.repair_pass();
+      changes += repaired;
+      if (repaired == 0) break;
+    }
+    changes += remesher.flip_pass(1.02);
+    remesher.relocation_pass();
+    if (changes == 0) break;
   }
-  remesher.relocation_pass();
   static constexpr const char* kOperationNames[4] = {"split", "collapse", "flip", "relocation"};
   logger.debug("remesh: setup " + std::to_string(setup_seconds) + " s, passes: split " + std::to_string(pass_seconds[0]) + " s, collapse " +
                std::to_string(pass_seconds[1]) + " s, flip " + std::to_string(pass_seconds[2]) + " s, relocation " +
