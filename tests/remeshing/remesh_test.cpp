@@ -303,6 +303,26 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
 
 INSTANTIATE_TEST_SUITE_P(Tolerances, RealNefertiti, ::testing::Values(0.001, 0.005));
 
+// A scanned bone with ridges where its surface was cut: at 0.5% the worst triangle, 0.283 between
+// a corner and two ridge vertices, stayed after the repair rounds; the flip and relocation passes
+// after them, and the repairs again, take it to 0.301.
+class RealHip : public ::testing::TestWithParam<double> {};
+
+TEST_P(RealHip, PolishHoldsTheQualityFloor) {
+  const auto path = testing::shared_data("surfaces/jigsaw_hip.stl");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/jigsaw_hip.stl is absent";
+  SurfaceMesh input, mesh;
+  const RemeshReport report = remesh_geometric_mesh(path, GetParam(), input, mesh, true);
+  std::cout << "hip at " << GetParam() << ": min quality " << report.output_unit_mesh.min_quality << ", unit edges "
+            << report.output_unit_mesh.fraction_unit_edges << "\n";
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
+  expect_promises_kept(input, mesh, report.hausdorff_mm);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tolerances, RealHip, ::testing::Values(0.001, 0.005));
+
 // A range scan's needles on a smooth, noisy surface: at 0.1% the worst triangle had a short edge
 // between two smooth vertices that neither end could take (the far end left the envelope both
 // ways), and it stayed at 0.296. Both ends going to the support's point between them repairs it.
