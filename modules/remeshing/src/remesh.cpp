@@ -176,7 +176,7 @@ class Remesher {
   }
 
   // ----- the passes ------------------------------------------------------------------------------
-  std::size_t split_pass();
+  std::size_t split_pass(double quality_floor = kSplitQualityFloor);
   std::size_t collapse_pass();
   std::size_t flip_pass(double required_gain);
   std::size_t relocation_pass();
@@ -196,6 +196,7 @@ class Remesher {
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
+  double quality_floor() const { return min_quality_; }
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusals{};
   // Split, collapse, flip, relocation: which operation refused, for the debug log.
   std::array<std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)>, 4> refusals_by_operation{};
@@ -1169,7 +1170,7 @@ bool Remesher<Kind>::try_relocate_on_line(VertexId v, double fraction) {
 }
 
 template <class Kind>
-std::size_t Remesher<Kind>::split_pass() {
+std::size_t Remesher<Kind>::split_pass(double quality_floor) {
   start_pass();
   edges_.clear();
   for (std::uint32_t c = 0; c < 3 * mesh_.triangle_slot_count(); ++c) {
@@ -1188,7 +1189,7 @@ std::size_t Remesher<Kind>::split_pass() {
     Corner c = find_edge(VertexId(entry.a), VertexId(entry.b));
     if (!c.valid()) c = find_edge(VertexId(entry.b), VertexId(entry.a));
     if (!c.valid()) continue;
-    if (try_split(c)) ++done;
+    if (try_split(c, quality_floor)) ++done;
   }
   return done;
 }
@@ -1359,17 +1360,21 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
     }
   }
   remesher.collapse_long_edge = kRepairCollapseLongEdge;
-  // The polish: repair rounds until one repairs nothing, then a flip pass and a relocation pass
-  // over the whole mesh, and again until neither the repairs nor the flips change anything (four
-  // cycles at most: every surface measured had settled by the fourth). A repair can leave a thin
-  // triangle next to it (each new triangle only better than the worst it replaces) that the next
-  // round takes, and the flips and moves after the repairs free triangles that no repair could
-  // reach. Measured over the 28 rows of the default tables (bench/remesh_table,
-  // CORNER_PROXIMITY=1 METRIC_FACTOR=0.5, both tolerances, isotropic and anisotropic), triangles
-  // below 0.3: three repair rounds and one relocation pass 194; ten rounds 185 (with the
-  // relocation toward the triangle's own ideal point 180); with the flip pass 176; four cycles
-  // 148. No row got worse; the hip at 0.5% went 0.283 -> 0.301, the brain at 0.5% 0.089 -> 0.144,
-  // the anisotropic liver at 0.5% 0.036 -> 0.080.
+  // The polish: repair rounds until one repairs nothing, then a collapse, a split, a flip and a
+  // relocation pass over what changed, and again until neither the repairs, the collapses nor the
+  // flips change anything (four cycles at most: every surface measured had settled by the
+  // fourth). A repair can leave a thin triangle next to it (each new triangle only better than the
+  // worst it replaces) that the next round takes, and the passes after the repairs free triangles
+  // that no repair could reach. The collapses keep the repair's guard (an edge of any length may
+  // result, every new triangle above the floor; with the main passes' √2 instead, 145 triangles
+  // below 0.3 where 124 without the splits), and the splits hold the floor.
+  // Measured over the 28 rows of the default tables (bench/remesh_table, CORNER_PROXIMITY=1
+  // METRIC_FACTOR=0.5, both tolerances, isotropic and anisotropic), triangles below 0.3: three
+  // repair rounds and one relocation pass 194; ten rounds 185 (with the relocation toward the
+  // triangle's own ideal point 180); with a flip pass 176; four cycles of repairs, flips and
+  // moves 148; with the collapses and splits 120. No row's worst triangle got worse: the hip at
+  // 0.5% went 0.283 -> 0.314, Nefertiti at 0.5% 0.058 -> 0.193, the brain at 0.5% 0.089 -> 0.144,
+  // the liver at 0.5% 0.045 -> 0.085 (anisotropic 0.036 -> 0.080); unit edges 0.1-0.7 point lower.
   for (int cycle = 0; cycle < 4; ++cycle) {
     std::size_t changes = 0;
     for (int round = 0; round < 10; ++round) {
@@ -1377,6 +1382,10 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
       changes += repaired;
       if (repaired == 0) break;
     }
+    changes += remesher.collapse_pass();
+    // The collapses may leave an edge longer than √2: cut again where no triangle falls below the
+    // floor (without these splits the leaning tetrahedron at 1.5 mm kept 88% unit edges, not 90%).
+    remesher.split_pass(remesher.quality_floor());
     changes += remesher.flip_pass(1.02);
     remesher.relocation_pass();
     if (changes == 0) break;
