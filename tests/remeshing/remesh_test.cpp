@@ -304,8 +304,8 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
 INSTANTIATE_TEST_SUITE_P(Tolerances, RealNefertiti, ::testing::Values(0.001, 0.005));
 
 // A scanned bone with ridges where its surface was cut: at 0.5% the worst triangle, 0.283 between
-// a corner and two ridge vertices, stayed after the repair rounds; the flip and relocation passes
-// after them, and the repairs again, take it to 0.301.
+// a corner and two ridge vertices, stayed after the repair rounds; the polish after them (collapse,
+// split, flip and relocation passes, then the repairs again) takes it to 0.314.
 class RealHip : public ::testing::TestWithParam<double> {};
 
 TEST_P(RealHip, PolishHoldsTheQualityFloor) {

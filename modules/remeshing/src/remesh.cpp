@@ -208,6 +208,19 @@ class Remesher {
     ++refusals_by_operation[operation_][static_cast<std::size_t>(why)];
   }
   const Value& metric_of(std::uint32_t v) const { return v == kPending ? pending_metric_ : metric_[v]; }
+  // A vertex's metric, normal and support triangle: a move, fold or collapse sets the new ones
+  // for its checks and puts the old ones back when a check refuses.
+  struct VertexState {
+    Value metric;
+    Vector3 normal;
+    std::uint32_t hint;
+  };
+  VertexState state_of(VertexId v) const { return {metric_[v.index()], normal_[v.index()], hint_[v.index()]}; }
+  void set_state(VertexId v, const VertexState& state) {
+    metric_[v.index()] = state.metric;
+    normal_[v.index()] = state.normal;
+    hint_[v.index()] = state.hint;
+  }
   double length(VertexId a, VertexId b) const {
     return Kind::length(mesh_.position(a), mesh_.position(b), metric_[a.index()], metric_[b.index()]);
   }
@@ -895,12 +908,8 @@ bool Remesher<Kind>::try_collapse_to_middle(Corner c) {
   }
   const double cone = cone_of(old_triangles_);  // before b takes its new normal
   // The survivor b takes the middle's metric, normal and support triangle for the checks.
-  const Value saved_metric = metric_[b.index()];
-  const Vector3 saved_normal = normal_[b.index()];
-  const std::uint32_t saved_hint = hint_[b.index()];
-  metric_[b.index()] = metric_at(closest.on_support);
-  normal_[b.index()] = closest.on_support.normal;
-  hint_[b.index()] = closest.on_support.triangle.index();
+  const VertexState saved = state_of(b);
+  set_state(b, {metric_at(closest.on_support), closest.on_support.normal, closest.on_support.triangle.index()});
   changed_.clear();
   for (std::uint32_t t : ball_) {
     if (TriangleId(t) != t0 && TriangleId(t) != t1) changed_.push_back(candidate_of(TriangleId(t), b, middle, a));
@@ -917,9 +926,7 @@ bool Remesher<Kind>::try_collapse_to_middle(Corner c) {
   if (changed_.empty() || new_below_floor >= old_below_floor || !check_shapes(changed_, std::min(min_quality_, old_min_quality)) ||
       !check_surface(changed_, b.index(), nullptr, cone) || !check_input(old_triangles_, changed_, no_others) ||
       !check_crossings(changed_, old_triangles_)) {
-    metric_[b.index()] = saved_metric;
-    normal_[b.index()] = saved_normal;
-    hint_[b.index()] = saved_hint;
+    set_state(b, saved);
     return false;
   }
   commit_samples(old_triangles_, changed_, no_others);
@@ -964,20 +971,14 @@ bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
   double old_min_quality = 1.0;
   for (std::uint32_t k : old_triangles_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(k)));
   const double cone = cone_of(old_triangles_);
-  const Value saved_metric = metric_[x0.index()];
-  const Vector3 saved_normal = normal_[x0.index()];
-  const std::uint32_t saved_hint = hint_[x0.index()];
+  const VertexState saved = state_of(x0);
   const auto restore = [&] {
-    metric_[x0.index()] = saved_metric;
-    normal_[x0.index()] = saved_normal;
-    hint_[x0.index()] = saved_hint;
+    set_state(x0, saved);
     return false;
   };
   // On the line x0 has no single normal, as every line vertex (the cone is then taken at its
   // smooth neighbours).
-  metric_[x0.index()] = metric_at(location);
-  normal_[x0.index()] = Vector3{};
-  hint_[x0.index()] = curves_.triangle_near(location).index();
+  set_state(x0, {metric_at(location), Vector3{}, curves_.triangle_near(location).index()});
   // The flipped pair first (check_surface reads the moved vertex from the first), as flip_edge
   // makes them: T0 = (x0, a, x1), T1 = (x1, b, x0); then the rest of x0's ball, x0 at the foot.
   changed_.clear();
@@ -1101,12 +1102,8 @@ bool Remesher<Kind>::try_relocate(VertexId v, TriangleId toward) {
 template <class Kind>
 bool Remesher<Kind>::try_move(VertexId v, const Vector3& moved_to, const Value& metric, const Vector3& normal, std::uint32_t hint,
                               double old_min_quality, double cone) {
-  const Value saved_metric = metric_[v.index()];
-  const Vector3 saved_normal = normal_[v.index()];
-  const std::uint32_t saved_hint = hint_[v.index()];
-  metric_[v.index()] = metric;
-  normal_[v.index()] = normal;
-  hint_[v.index()] = hint;
+  const VertexState saved = state_of(v);
+  set_state(v, {metric, normal, hint});
   changed_.clear();
   double new_min_quality = 1.0;
   for (std::uint32_t t : ball_) {
@@ -1114,9 +1111,7 @@ bool Remesher<Kind>::try_move(VertexId v, const Vector3& moved_to, const Value& 
     new_min_quality = std::min(new_min_quality, quality_of(changed_.back()));
   }
   const auto restore = [&] {
-    metric_[v.index()] = saved_metric;
-    normal_[v.index()] = saved_normal;
-    hint_[v.index()] = saved_hint;
+    set_state(v, saved);
     return false;
   };
   if (!(new_min_quality > kRelocationGain * old_min_quality)) return restore();
