@@ -8,7 +8,8 @@
 // SAVE=DIR writes DIR/<argument index>.mesh and .sol. DIAGNOSE_LENGTHS=1 counts the edges shorter
 // than 1/√2 or longer than √2 in the output metric by the tags of their ends (s smooth, l on a
 // feature line, c corner, j corner where three or more feature lines meet) and the edge's own
-// kind (plain, ridge, label interface, boundary).
+// kind (plain, ridge, label interface, boundary). DIAGNOSE_QUALITY=1 lists the triangles below
+// 0.3: their vertex and edge tags, edge lengths in mm and in the output metric, and centres.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -177,10 +178,15 @@ int main(int argc, char** argv) {
           const Vector3 p[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
           const double q = triangle_quality(p[0], p[1], p[2]);
           if (q >= 0.3) continue;
-          std::fprintf(stderr, "  bad %u q %.3f tags %d %d %d edges %d %d %d lengths %.4g %.4g %.4g mm\n", t, q, mesh.vertex_tags(VertexId(v[0])),
+          std::fprintf(stderr, "  bad %u q %.3f tags %d %d %d edges %d %d %d lengths %.4g %.4g %.4g mm, in the metric %.3g %.3g %.3g, at (%.4g %.4g %.4g)\n",
+                       t, q, mesh.vertex_tags(VertexId(v[0])),
                        mesh.vertex_tags(VertexId(v[1])), mesh.vertex_tags(VertexId(v[2])), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 0)),
                        mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 1)), mesh.edge_tags(SurfaceMesh::corner(TriangleId(t), 2)),
-                       anatomesh::distance(p[1], p[2]), anatomesh::distance(p[2], p[0]), anatomesh::distance(p[0], p[1]));
+                       anatomesh::distance(p[1], p[2]), anatomesh::distance(p[2], p[0]), anatomesh::distance(p[0], p[1]),
+                       edge_length(p[1], p[2], result.metrics[v[1]], result.metrics[v[2]]),
+                       edge_length(p[2], p[0], result.metrics[v[2]], result.metrics[v[0]]),
+                       edge_length(p[0], p[1], result.metrics[v[0]], result.metrics[v[1]]), (p[0].x + p[1].x + p[2].x) / 3,
+                       (p[0].y + p[1].y + p[2].y) / 3, (p[0].z + p[1].z + p[2].z) / 3);
         }
       }
       if (std::getenv("DIAGNOSE")) {
