@@ -8,6 +8,10 @@ phantom:
 stages: [surface, smooth, simplify, remesh, volume]
 simplify:
   hausdorff_relative: 0.001   # 0.1% of the bounding-box diagonal
+  # A geometric mesh made to be remeshed: a tighter normal cone than the default 30 degrees keeps
+  # it closer to the smoothed surface, a better support (on the phantom: 1,830 -> 2,246 triangles,
+  # the computational mesh's worst triangle 0.367 -> 0.415; docs/benchmarks.md).
+  normal_angle_deg: 20
 remesh:
   hausdorff_relative: 0.001   # the computational mesh within 0.1% of the geometric mesh
   gradation: 1.3

@@ -299,6 +299,9 @@ Config demo_config(const std::filesystem::path& output_directory) {
   demo.set(*find_key("", "output_directory"), output_directory.string(), true);
   // The whole chain of the method: surface, smoothing, geometric mesh, computational mesh, tetrahedra.
   demo.set(*find_key("", "stages"), std::vector<std::string>{"surface", "smooth", "simplify", "remesh", "volume"}, true);
+  // The geometric mesh is the remesher's support here: a tighter normal cone keeps it closer to
+  // the smoothed surface (the computational mesh's worst triangle 0.367 -> 0.415 on this phantom).
+  demo.set(*find_key("simplify", "normal_angle_deg"), 20.0, true);
   demo.set(*find_key("output", "surface_files"), std::vector<std::string>{"surface.vtp", "surface.stl"}, true);
   finalize_case(demo, "built-in demo");
   config.cases.push_back(std::move(demo));

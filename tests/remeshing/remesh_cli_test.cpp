@@ -291,6 +291,14 @@ TEST(BuiltInDemo, RunsTheWholeChainOnThePhantom) {
     }
   }
   EXPECT_EQ(stages, (std::vector<std::string>{"read", "surface", "smooth", "simplify", "remesh", "volume"}));
+  // The demo's geometric mesh is made at a normal angle of 20 degrees, a closer support for the
+  // remesher: its worst triangle is 0.415, where the default 30 degrees gives 0.367.
+  EXPECT_DOUBLE_EQ(report["config"]["simplify"]["normal_angle_deg"].get<double>(), 20.0);
+  for (const auto& stage : report["stages"]) {
+    if (stage["stage"] == "remesh") {
+      EXPECT_GE(stage["checks"]["quality"]["min_quality"].get<double>(), 0.39);
+    }
+  }
 }
 
 }  // namespace
