@@ -144,7 +144,8 @@ const std::vector<KeyDescriptor>& table() {
       {"simplify", "hausdorff_relative", ValueType::kReal, "", 0.001, 1e-7, 0.5, {},
        "Tolerance as a fraction of the bounding-box diagonal (0.001 = 0.1%); used when hausdorff is not given.", ""},
       {"simplify", "normal_angle_deg", ValueType::kReal, "deg", 30.0, 1.0, 90.0, {},
-       "Normal cone theta: every triangle within this angle of the input's normal at each of its vertices. Smaller "
+       "Normal cone theta: every triangle within this angle of the input's normal at each of its vertices (those "
+       "made by the closing repair of triangles below quality 0.1 within 60 degrees, or theta if wider). Smaller "
        "keeps the geometric mesh closer to the input with more triangles; for a geometric mesh that a remesh stage "
        "follows, 20 gives the remesher a better support (over the benchmark surfaces, half as many triangles below "
        "quality 0.3 in the computational mesh; the built-in demo uses 20).", ""},

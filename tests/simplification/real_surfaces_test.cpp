@@ -61,6 +61,25 @@ INSTANTIATE_TEST_SUITE_P(Scans, RealGeometricMesh,
                            return name + (std::get<1>(info.param) < 0.002 ? "_0_1_percent" : "_0_5_percent");
                          });
 
+// A tighter normal cone (20°, the built-in demo's, a closer support for the remesher) leaves
+// slivers between ridges that the ordinary passes may not remove; the closing repair takes them at
+// its own, wider cone. The bunny at 0.1% kept one at 0.014 before the repair had that cone.
+TEST(RealGeometricMesh, RepairKeepsTheQualityFloorUnderATightNormalCone) {
+  const auto path = testing::shared_data("surfaces/stanford_bunny_zipper.ply");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/stanford_bunny_zipper.ply is absent";
+  SurfaceMesh mesh = read_surface(path);
+  mesh.compact();
+  const SurfaceMesh input = mesh;
+  const SimplifyReport report = simplify(mesh, {.hausdorff_relative = 0.001, .normal_angle_deg = 20.0});
+  const TriangleQualityReport quality = measure_triangle_quality(mesh);
+  EXPECT_GE(quality.min_quality, 0.1);
+  EXPECT_GE(quality.min_angle_deg, 3.0);
+  const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+  EXPECT_LE(measured.max_mm, 1.02 * report.hausdorff_mm);
+  EXPECT_EQ(find_self_intersections(mesh, 1).intersecting_pair_count, 0u);
+  EXPECT_EQ(mesh.validate(), "");
+}
+
 // A marching-cubes organ (the frog's liver, label 10, largest component, smoothed with the
 // defaults): 151,840 triangles on 1 × 1 × 1.5 mm voxels, the surface of Table I that comes closest
 // to its bound — at 0.1% the result's side measured 0.993 ε (in a bulge between the nodes of a

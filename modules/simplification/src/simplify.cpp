@@ -37,6 +37,13 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 // and the brain template: at 100% it reached 1.13 ε on the hip bone, at 90% 1.04 ε on the
 // brain, at 85% at most 0.94 ε (docs/benchmarks.md).
 constexpr double kWorkingFraction = 0.85;
+// The closing repair removes triangles below the quality floor; its flips and collapses keep
+// every check but take a normal cone of 60° (θ if wider). A sliver between ridges that a tight
+// cone made (at θ = 20° the bunny at 0.1% kept one at 0.014, Nefertiti eleven under 0.1, worst
+// 0.012) is mostly removable only by tilting its neighbours a little further: with 60° the bunny's
+// worst went to 0.147 and Nefertiti kept two (worst 0.046), in the same distance to the input; at
+// the default 30° Nefertiti 0.108 -> 0.115, nothing else moved. 40° left five on Nefertiti.
+constexpr double kRepairNormalAngleDeg = 60.0;
 
 // The frozen input surface.
 struct Reference {
@@ -105,7 +112,8 @@ class Simplifier {
         epsilon_(kWorkingFraction * epsilon),
         epsilon_squared_(epsilon_ * epsilon_),
         cos_normal_(std::cos(options.normal_angle_deg * std::acos(-1.0) / 180.0)),
-        min_quality_(options.min_quality) {
+        min_quality_(options.min_quality),
+        cos_cone_(cos_normal_) {
     build_reference();
     build_samples();  // already in the order sort_samples makes
     build_grid();
@@ -156,6 +164,7 @@ class Simplifier {
 
   SurfaceMesh& mesh_;
   const double epsilon_, epsilon_squared_, cos_normal_, min_quality_;
+  double cos_cone_;  // the cone P1 is checked with: cos_normal_, wider during the repair pass
   Reference reference_;
   std::vector<std::uint32_t> vertex_hint_;   // a reference triangle near each current vertex
   std::vector<Vector3> vertex_normal_;       // reference normal carried by each current vertex
@@ -555,11 +564,11 @@ bool Simplifier::normal_cone_holds(VertexId v, const Vector3& unit_normal) const
   // are still input vertices.
   if (mesh_.vertex_tags(v) & (kVertexRidge | kVertexCorner)) {
     for (std::uint32_t i = reference_.vertex_triangle_start[v.index()]; i < reference_.vertex_triangle_start[v.index() + 1]; ++i) {
-      if (dot(unit_normal, reference_.triangle_normal(reference_.vertex_triangles[i])) >= cos_normal_) return true;
+      if (dot(unit_normal, reference_.triangle_normal(reference_.vertex_triangles[i])) >= cos_cone_) return true;
     }
     return false;
   }
-  return dot(unit_normal, vertex_normal_[v.index()]) >= cos_normal_;
+  return dot(unit_normal, vertex_normal_[v.index()]) >= cos_cone_;
 }
 
 bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved) {
@@ -832,7 +841,9 @@ bool Simplifier::try_flip(Corner corner, double required_gain) {
 void Simplifier::repair_pass(double quality_floor) {
   // Triangles below the floor that the passes left (on feature lines, or where the cone and the
   // envelope refused the ordinary moves): every flip that raises the local minimum and every
-  // collapse of one of their edges, in both directions, under all the usual checks.
+  // collapse of one of their edges, in both directions, under all the usual checks but with the
+  // repair's wider normal cone (kRepairNormalAngleDeg).
+  cos_cone_ = std::min(cos_normal_, std::cos(kRepairNormalAngleDeg * std::acos(-1.0) / 180.0));
   for (int round = 0; round < 3; ++round) {
     bool changed_any = false;
     for (std::uint32_t t = 0; t < mesh_.triangle_slot_count(); ++t) {
@@ -859,6 +870,7 @@ void Simplifier::repair_pass(double quality_floor) {
     }
     if (!changed_any) break;
   }
+  cos_cone_ = cos_normal_;
 }
 
 void Simplifier::relocation_pass() {

@@ -18,7 +18,9 @@ namespace anatomesh {
 struct SimplifyOptions {
   std::optional<double> hausdorff;           // ε in mm; give exactly one of the two
   std::optional<double> hausdorff_relative;  // ε as a fraction of the bounding-box diagonal (0.001 = 0.1%)
-  double normal_angle_deg = 30.0;            // θ of P1: ⟨ν_k, ν(K)⟩ ≥ cos θ at every vertex k of K; (0, 90]
+  // θ of P1: ⟨ν_k, ν(K)⟩ ≥ cos θ at every vertex k of K; (0, 90]. The closing repair of triangles
+  // below quality 0.1 works at max(θ, 60°).
+  double normal_angle_deg = 30.0;
   double ridge_angle_deg = 45.0;             // feature detection, see FeatureOptions; (0, 180)
   // A new triangle must reach this quality (4√3·area/Σl², 1 = equilateral) unless it is no worse
   // than the worst triangle it replaces: the result's minimum never drops below
