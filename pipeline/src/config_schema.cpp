@@ -56,8 +56,8 @@ const std::vector<KeyDescriptor>& table() {
        "it is skipped when stages is not given. 'simplify' (the geometric mesh) is not in the default "
        "chain: its coarse, curvature-sized triangles are not yet a computational mesh for TetGen. 'metric' "
        "computes the geometric metric of the current surface and writes metric.sol with metric.mesh. 'remesh' "
-       "turns the current surface (the geometric mesh, or the smoothed surface itself, which over the benchmark "
-       "surfaces gave better unit meshes with about a quarter more triangles) into a unit mesh for its metric, the computational "
+       "turns the current surface (usually the geometric mesh; docs/benchmarks.md measures remeshing the smoothed surface "
+       "directly) into a unit mesh for its metric, the computational "
        "mesh, written as computational.mesh + computational.sol; a volume stage after it takes its sizes from that metric.", ""},
       // ----- phantom --------------------------------------------------------------------
       {"phantom", "shape", ValueType::kEnum, "", {}, 0, 0, {"sphere", "torus", "bifurcation_aneurysm", "nested_spheres"},
