@@ -234,10 +234,11 @@ TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
 // (returned in `input`), its geometric metric for ε/2, the unit mesh at ε (in `mesh`). With
 // `as_the_pipeline`, the metric also takes the remesh stage's defaults: the corners' proximity
 // sizes and feature lines at remesh.line_tolerance (0.25) × ε.
+// `normal_angle_deg` is the geometric mesh's normal cone θ.
 RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double relative, SurfaceMesh& input, SurfaceMesh& mesh,
-                                   bool as_the_pipeline = false) {
+                                   bool as_the_pipeline = false, double normal_angle_deg = SimplifyOptions{}.normal_angle_deg) {
   mesh = read_surface(path);
-  simplify(mesh, {.hausdorff_relative = relative});
+  simplify(mesh, {.hausdorff_relative = relative, .normal_angle_deg = normal_angle_deg});
   mesh.compact();
   input = mesh;
   const double epsilon = relative * mesh.bounding_box_diagonal();
@@ -302,6 +303,25 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tolerances, RealNefertiti, ::testing::Values(0.001, 0.005));
+
+// The chain of the built-in demo (geometric mesh at θ = 20°, the remesh stage's metric) at 0.5%:
+// the worst triangles lay along creases, a ridge edge between two caps whose smooth apexes were
+// nearly on it, and triangles with all three vertices on lines whose centre's nearest support
+// point was across the ridge, so the normal cone refused every repair. Measured: the worst
+// triangle 0.203 before; 0.238 with the cone taken off the centre too; 0.300 with both caps
+// folded onto the ridge as well.
+TEST(RealNefertiti, CapsOnBothSidesOfACreaseAreFoldedOntoIt) {
+  const auto path = testing::shared_data("surfaces/nefertiti.obj");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/nefertiti.obj is absent";
+  SurfaceMesh input, mesh;
+  const RemeshReport report = remesh_geometric_mesh(path, 0.005, input, mesh, true, 20.0);
+  std::cout << "nefertiti at 0.005, 20 degrees: " << report.double_cap_fold_count << " double cap folds, min quality "
+            << report.output_unit_mesh.min_quality << "\n";
+  EXPECT_GT(report.double_cap_fold_count, 0u);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.28);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
+  expect_promises_kept(input, mesh, report.hausdorff_mm);
+}
 
 // A scanned bone with ridges where its surface was cut: at 0.5% the worst triangle, 0.283 between
 // a corner and two ridge vertices, stayed after the repair rounds; the polish after them (collapse,

@@ -192,7 +192,8 @@ class Remesher {
     return field;
   }
 
-  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0, middle_collapses = 0;
+  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0, double_caps_folded = 0,
+              middle_collapses = 0;
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
@@ -404,6 +405,19 @@ class Remesher {
     }
     return true;
   }
+  // A triangle along a ridge with all its vertices on lines has its centre near the crease, where
+  // the support's nearest point may lie across it, on the side the triangle does not follow. The
+  // cone then holds if the support's normal nearest a point between the centre and one vertex is
+  // within it (each still a point of the triangle; the fold the cone guards against leaves every
+  // one of them out).
+  bool normal_in_cone_off_centre(const Candidate& k, const Vector3& unit, double cos_cone) const {
+    for (int i = 0; i < 3; ++i) {
+      const Vector3 p = (4.0 * k.points[i] + k.points[(i + 1) % 3] + k.points[(i + 2) % 3]) / 6.0;
+      const ClosestPoint closest = support_.closest_point(p);  // global: a walk stops on the crease
+      if (dot(unit, closest.on_support.normal) >= cos_cone) return true;
+    }
+    return false;
+  }
   // The surface side: centres and the edges at `moved` (each once, as (moved, next) of a triangle)
   // near the input, normals in the cone. `extra_edge` (a flip's new edge) is checked too.
   bool check_surface(const std::vector<Candidate>& changed, std::uint32_t moved, const Vector3* extra_edge, double cos_cone) {
@@ -434,7 +448,7 @@ class Remesher {
           refuse(RemeshRefusal::kSurfaceEnvelope);
           return false;
         }
-        if (!(dot(unit, normal) >= cos_cone)) {
+        if (!(dot(unit, normal) >= cos_cone) && !normal_in_cone_off_centre(k, unit, cos_cone)) {
           refuse(RemeshRefusal::kNormalCone);
           return false;
         }
@@ -624,6 +638,11 @@ class Remesher {
   // that edge: the edge is flipped away and the vertex moved onto the line's curve at its foot,
   // where it joins the line (the two cap edges become the ridge). Repair pass only.
   bool try_fold_cap_onto_line(TriangleId t);
+  // Both triangles on a ridge edge are caps, their smooth apexes nearly on it: a fold of one
+  // leaves the other apex as flat over the new edge, so both apexes go to one point of the line's
+  // curve between their feet, where they become one line vertex (the flip of the edge and the
+  // collapse of the new one, checked as one change). Repair pass only.
+  bool try_fold_both_caps_onto_line(TriangleId t);
   bool try_collapse_to_middle(Corner c);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v, TriangleId toward = TriangleId::invalid());
@@ -658,7 +677,7 @@ class Remesher {
   // Scratch, reused so the operations do not allocate once warmed up.
   std::vector<Candidate> changed_;
   std::vector<PreparedTriangle> prepared_reference_, prepared_changed_;
-  std::vector<std::uint32_t> ball_, others_, old_triangles_, samples_, targets_;
+  std::vector<std::uint32_t> ball_, others_, old_triangles_, samples_, targets_, neighbours_;
   struct EdgeEntry {
     double length;
     std::uint32_t a, b;
@@ -1010,6 +1029,112 @@ bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
 }
 
 template <class Kind>
+bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
+  operation_ = 1;
+  // The long edge: the one opposite the widest angle, which must be a ridge between two triangles
+  // of one label (the labels are not moved), its apexes both smooth.
+  int widest = 0;
+  double widest_cosine = 2.0;
+  for (int i = 0; i < 3; ++i) {
+    const Corner k = M::corner(t, i);
+    const Vector3 p = mesh_.position(mesh_.vertex(k));
+    const Vector3 u = mesh_.position(mesh_.vertex(M::next(k))) - p, w = mesh_.position(mesh_.vertex(M::prev(k))) - p;
+    const double cosine = dot(u, w) / (norm(u) * norm(w));
+    if (cosine < widest_cosine) {
+      widest_cosine = cosine;
+      widest = i;
+    }
+  }
+  const Corner c = M::corner(t, widest);
+  const Corner o = mesh_.opposite(c);
+  if (!o.valid() || mesh_.edge_tags(c) != kEdgeRidge || mesh_.label(t) != mesh_.label(M::triangle_of(o))) return false;
+  const VertexId x0 = mesh_.vertex(c), x1 = mesh_.vertex(o), a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
+  constexpr std::uint8_t kNotSmooth = kFixedVertexTags | kLineVertexTags | kVertexBoundary;
+  if ((mesh_.vertex_tags(x0) | mesh_.vertex_tags(x1)) & kNotSmooth) return false;
+  if ((mesh_.vertex_tags(a) | mesh_.vertex_tags(b)) & kVertexNonManifold) return false;
+  if (mesh_.is_boundary_vertex(a) && mesh_.is_boundary_vertex(b)) return false;  // the collapse would pinch the boundary
+  const CurveLocation &at_a = curve_[a.index()], &at_b = curve_[b.index()];
+  if ((!at_a.edge.valid() && !at_a.vertex.valid()) || (!at_b.edge.valid() && !at_b.vertex.valid())) return false;
+  // Topology, as the flip then the collapse would see it: x0 and x1 not yet neighbours and sharing
+  // only a and b (the link condition of the new edge), a and b each losing two triangles, and the
+  // component keeping more than four vertices.
+  if (check_flip(mesh_, c) != TopologyRefusal::kNone) {
+    refuse(RemeshRefusal::kTopology);
+    return false;
+  }
+  neighbours_.clear();
+  mesh_.for_each_corner_around(x0, [&](Corner k) { neighbours_.push_back(mesh_.vertex(M::next(k)).index()); });
+  int common = 0;
+  std::size_t x1_valence = 0;
+  mesh_.for_each_corner_around(x1, [&](Corner k) {
+    ++x1_valence;
+    common += std::find(neighbours_.begin(), neighbours_.end(), mesh_.vertex(M::next(k)).index()) != neighbours_.end();
+  });
+  if (common != 2 || mesh_.valence(a) < 5 || mesh_.valence(b) < 5 || neighbours_.size() + x1_valence <= 6 ||
+      neighbours_.size() + x1_valence > 60) {
+    refuse(RemeshRefusal::kTopology);
+    return false;
+  }
+  // The point of the curve between the two apexes' feet.
+  const Vector3 &pa = mesh_.position(a), &pb = mesh_.position(b);
+  const double along = 0.5 * dot(mesh_.position(x0) + mesh_.position(x1) - 2.0 * pa, pb - pa) / squared_norm(pb - pa);
+  CurveLocation location;
+  if (!curves_.point_along(at_a, at_b, std::clamp(along, 0.1, 0.9), location)) {
+    refuse(RemeshRefusal::kFeature);
+    return false;
+  }
+  const Vector3 foot = within_flat_envelope(position_at(location), curves_.triangle_near(location));
+  const TriangleId t1 = M::triangle_of(o);
+  gather_ball(x0, ball_);
+  gather_ball(x1, others_);
+  old_triangles_ = ball_;
+  old_triangles_.insert(old_triangles_.end(), others_.begin(), others_.end());
+  double old_min_quality = 1.0;
+  for (std::uint32_t k : old_triangles_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(k)));
+  const double cone = cone_of(old_triangles_);
+  const VertexState saved = state_of(x0);
+  const auto restore = [&] {
+    set_state(x0, saved);
+    return false;
+  };
+  // On the line x0 has no single normal, as every line vertex.
+  set_state(x0, {metric_at(location), Vector3{}, curves_.triangle_near(location).index()});
+  changed_.clear();
+  for (std::uint32_t k : ball_) {
+    if (TriangleId(k) != t) changed_.push_back(candidate_of(TriangleId(k), x0, foot));
+  }
+  for (std::uint32_t k : others_) {
+    if (TriangleId(k) != t1) changed_.push_back(candidate_of(TriangleId(k), x0, foot, x1));
+  }
+  double new_min_quality = 1.0;
+  for (const Candidate& k : changed_) new_min_quality = std::min(new_min_quality, quality_of(k));
+  if (!(new_min_quality > old_min_quality)) {
+    refuse(RemeshRefusal::kQuality);
+    return restore();
+  }
+  if (!check_shapes(changed_, std::min(min_quality_, old_min_quality))) return restore();
+  if (!check_surface(changed_, x0.index(), nullptr, cone)) return restore();
+  const std::vector<std::uint32_t> no_others;
+  if (!check_input(old_triangles_, changed_, no_others) || !check_crossings(changed_, old_triangles_)) return restore();
+  commit_samples(old_triangles_, changed_, no_others);
+  update_grid(old_triangles_, changed_);
+  // As in the single fold: after the flip T0 = (x0, a, x1) in t and T1 = (x1, b, x0) in t1, and
+  // x0–a, b–x0 become the ridge; the collapse of x1 onto x0 then merges x1–a into x0–a and b–x1
+  // into b–x0 (their tags joined), and removes t and t1.
+  flip_edge(mesh_, c);
+  mesh_.set_edge_tags(M::prev(c), kEdgeRidge);
+  mesh_.set_edge_tags(o, kEdgeRidge);
+  const Corner onto_x0 = find_edge(x1, x0);
+  collapse_edge(mesh_, onto_x0);
+  mesh_.set_position(x0, foot);
+  mesh_.set_vertex_tags(x0, static_cast<std::uint8_t>(mesh_.vertex_tags(x0) | kVertexRidge));
+  curve_[x0.index()] = location;
+  ++double_caps_folded;
+  ++collapses;
+  return true;
+}
+
+template <class Kind>
 bool Remesher<Kind>::try_flip(Corner c, double required_gain) {
   operation_ = 2;
   const Corner o = mesh_.opposite(c);
@@ -1279,6 +1404,7 @@ std::size_t Remesher<Kind>::repair_pass() {
       repaired = try_collapse(c, true) || (o.valid() && try_collapse(o, true));
     }
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_fold_cap_onto_line(TriangleId(t));
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_fold_both_caps_onto_line(TriangleId(t));
     for (int i = 0; i < 3 && !repaired; ++i) {
       if (!mesh_.is_triangle_alive(TriangleId(t))) break;
       const VertexId corner_vertex = mesh_.vertex(M::corner(TriangleId(t), i));
@@ -1402,6 +1528,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   report.collapse_count = remesher.collapses;
   report.ridge_merge_count = remesher.ridge_merges;
   report.cap_fold_count = remesher.caps_folded;
+  report.double_cap_fold_count = remesher.double_caps_folded;
   report.middle_collapse_count = remesher.middle_collapses;
   report.flip_count = remesher.flips;
   report.relocation_count = remesher.relocations;

@@ -93,6 +93,10 @@ struct RemeshReport {
   // Repair-pass caps whose long ridge edge was flipped away, their obtuse vertex moved onto the
   // ridge's curve (counted in flip_count too).
   std::size_t cap_fold_count = 0;
+  // Repair-pass pairs of caps on both sides of a ridge edge whose two smooth apexes went to one
+  // point of the ridge's curve (the edge flipped, the new edge collapsed; counted in
+  // collapse_count too).
+  std::size_t double_cap_fold_count = 0;
   // Repair-pass collapses of an edge between two smooth vertices onto the point of the support
   // between them, where neither end could take the other (counted in collapse_count too).
   std::size_t middle_collapse_count = 0;
