@@ -144,6 +144,9 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   const auto& stage = run.last_stage;
   expect_remesh_promises_kept(stage);
   EXPECT_EQ(stage["remeshing"]["anisotropic"].get<bool>(), anisotropic);
+  // The sulcal creases are where two caps lean on one ridge edge from both sides (measured
+  // isotropic, twelfth session: one such pair folded onto the ridge, min quality 0.138).
+  if (!anisotropic) EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
   const auto& unit = stage["remeshing"]["output_in_metric"];
   EXPECT_GE(unit["fraction_unit_edges"].get<double>(), anisotropic ? 0.94 : 0.95);
   EXPECT_GE(unit["mean_quality"].get<double>(), anisotropic ? 0.88 : 0.9);
@@ -292,11 +295,13 @@ TEST(BuiltInDemo, RunsTheWholeChainOnThePhantom) {
   }
   EXPECT_EQ(stages, (std::vector<std::string>{"read", "surface", "smooth", "simplify", "remesh", "volume"}));
   // The demo's geometric mesh is made at a normal angle of 20 degrees, a closer support for the
-  // remesher: its worst triangle is 0.415, where the default 30 degrees gives 0.367.
+  // remesher: its worst triangle was 0.415, where the default 30 degrees gave 0.367. Since the
+  // collapse pass also collapses short edges to their middle (above quality 0.4) it is 0.580; with
+  // those collapses held to the 0.3 floor only, 0.368.
   EXPECT_DOUBLE_EQ(report["config"]["simplify"]["normal_angle_deg"].get<double>(), 20.0);
   for (const auto& stage : report["stages"]) {
     if (stage["stage"] == "remesh") {
-      EXPECT_GE(stage["checks"]["quality"]["min_quality"].get<double>(), 0.39);
+      EXPECT_GE(stage["checks"]["quality"]["min_quality"].get<double>(), 0.5);
     }
   }
 }

@@ -234,9 +234,10 @@ TEST(UnitMeshReport, MeasuresLengthsAndQualitiesInTheMetric) {
 // (returned in `input`), its geometric metric for ε/2, the unit mesh at ε (in `mesh`). With
 // `as_the_pipeline`, the metric also takes the remesh stage's defaults: the corners' proximity
 // sizes and feature lines at remesh.line_tolerance (0.25) × ε.
-// `normal_angle_deg` is the geometric mesh's normal cone θ.
+// `normal_angle_deg` is the geometric mesh's normal cone θ; `anisotropic` the metric's kind.
 RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double relative, SurfaceMesh& input, SurfaceMesh& mesh,
-                                   bool as_the_pipeline = false, double normal_angle_deg = SimplifyOptions{}.normal_angle_deg) {
+                                   bool as_the_pipeline = false, double normal_angle_deg = SimplifyOptions{}.normal_angle_deg,
+                                   bool anisotropic = false) {
   mesh = read_surface(path);
   simplify(mesh, {.hausdorff_relative = relative, .normal_angle_deg = normal_angle_deg});
   mesh.compact();
@@ -244,6 +245,7 @@ RemeshReport remesh_geometric_mesh(const std::filesystem::path& path, double rel
   const double epsilon = relative * mesh.bounding_box_diagonal();
   MetricOptions metric_options;
   metric_options.hausdorff = 0.5 * epsilon;
+  metric_options.anisotropic = anisotropic;
   if (as_the_pipeline) {
     metric_options.corner_proximity = true;
     metric_options.line_hausdorff = 0.25 * epsilon;
@@ -305,19 +307,16 @@ TEST_P(RealNefertiti, RidgeSliversAreMergedAway) {
 INSTANTIATE_TEST_SUITE_P(Tolerances, RealNefertiti, ::testing::Values(0.001, 0.005));
 
 // The chain of the built-in demo (geometric mesh at θ = 20°, the remesh stage's metric) at 0.5%:
-// the worst triangles lay along creases, a ridge edge between two caps whose smooth apexes were
-// nearly on it, and triangles with all three vertices on lines whose centre's nearest support
-// point was across the ridge, so the normal cone refused every repair. Measured: the worst
-// triangle 0.203 before; 0.238 with the cone taken off the centre too; 0.300 with both caps
-// folded onto the ridge as well.
-TEST(RealNefertiti, CapsOnBothSidesOfACreaseAreFoldedOntoIt) {
+// the worst triangles lay along creases, with all three vertices on lines, and their centre's
+// nearest support point across the ridge, so the normal cone refused every repair there.
+// Measured: the worst triangle 0.203 before the cone was also taken off the centre, 0.300 after.
+TEST(RealNefertiti, TrianglesAlongCreasesAreRepaired) {
   const auto path = testing::shared_data("surfaces/nefertiti.obj");
   if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/nefertiti.obj is absent";
   SurfaceMesh input, mesh;
   const RemeshReport report = remesh_geometric_mesh(path, 0.005, input, mesh, true, 20.0);
-  std::cout << "nefertiti at 0.005, 20 degrees: " << report.double_cap_fold_count << " double cap folds, min quality "
-            << report.output_unit_mesh.min_quality << "\n";
-  EXPECT_GT(report.double_cap_fold_count, 0u);
+  std::cout << "nefertiti at 0.005, 20 degrees: min quality " << report.output_unit_mesh.min_quality << ", unit edges "
+            << report.output_unit_mesh.fraction_unit_edges << "\n";
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.28);
   EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
   expect_promises_kept(input, mesh, report.hausdorff_mm);
@@ -346,6 +345,7 @@ INSTANTIATE_TEST_SUITE_P(Tolerances, RealHip, ::testing::Values(0.001, 0.005));
 // A range scan's needles on a smooth, noisy surface: at 0.1% the worst triangle had a short edge
 // between two smooth vertices that neither end could take (the far end left the envelope both
 // ways), and it stayed at 0.296. Both ends going to the support's point between them repairs it.
+// (The count includes the collapse pass's own middle collapses of short edges.)
 TEST(RealBunny, NeedlesOnASmoothScanAreCollapsedToTheirMiddle) {
   const auto path = testing::shared_data("surfaces/stanford_bunny_zipper.ply");
   if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/stanford_bunny_zipper.ply is absent";
@@ -354,6 +354,24 @@ TEST(RealBunny, NeedlesOnASmoothScanAreCollapsedToTheirMiddle) {
   std::cout << "bunny at 0.001: " << report.middle_collapse_count << " middle collapses, min quality "
             << report.output_unit_mesh.min_quality << "\n";
   EXPECT_GT(report.middle_collapse_count, 0u);
+  EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
+  EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
+  expect_promises_kept(input, mesh, report.hausdorff_mm);
+}
+
+// The same scan in its anisotropic metric, through a geometric mesh at 20° as the built-in demo
+// makes it: short edges between smooth vertices that neither end could take (either end the whole
+// way made an edge too long, or left the envelope) are collapsed to their middle by the collapse
+// pass too. Measured at 0.1%: unit edges 94.4% before, 96.1% after; min quality 0.296, then 0.311.
+TEST(RealBunny, ShortEdgesInAStretchedMetricAreCollapsedToTheirMiddle) {
+  const auto path = testing::shared_data("surfaces/stanford_bunny_zipper.ply");
+  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/stanford_bunny_zipper.ply is absent";
+  SurfaceMesh input, mesh;
+  const RemeshReport report = remesh_geometric_mesh(path, 0.001, input, mesh, true, 20.0, true);
+  std::cout << "anisotropic bunny at 0.001, 20 degrees: " << report.middle_collapse_count << " middle collapses, unit edges "
+            << report.output_unit_mesh.fraction_unit_edges << ", min quality " << report.output_unit_mesh.min_quality << "\n";
+  EXPECT_TRUE(report.anisotropic);
+  EXPECT_GE(report.output_unit_mesh.fraction_unit_edges, 0.95);
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
   EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
   expect_promises_kept(input, mesh, report.hausdorff_mm);

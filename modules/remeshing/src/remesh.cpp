@@ -58,6 +58,13 @@ constexpr double kCollapseLongEdge = 1.6;
 // Nefertiti 12 → 8 (min 0.072 → 0.197); unit edges unchanged (96.7%, 96.6%, 85.1 → 85.7%, 97.3%).
 // (At 2.2 it had taken the brain's 150 → 120 against the main passes' 1.6.)
 constexpr double kRepairCollapseLongEdge = std::numeric_limits<double>::infinity();
+// A short edge's collapse to its middle in the collapse pass is for the edge lengths, not a repair:
+// its new triangles stay above this (or the quality floor if higher, or the worst it replaces if
+// lower), so that it does not spend the quality the repair pass works for. Measured over the 28
+// rows at 20° (see collapse_pass): with the floor at 0.3 the built-in demo's worst triangle fell
+// 0.415 -> 0.368; at 0.4 it is 0.580, the rows' unit edges and triangles below 0.3 (28) as at 0.3;
+// at the worst replaced (no floor of its own) 34 below 0.3 and unit edges up to 0.7 point lower.
+constexpr double kMiddleCollapseFloor = 0.4;
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
 // after it repair them, so it refuses only what is nearly flat.
 constexpr double kSplitQualityFloor = 0.02;
@@ -643,7 +650,9 @@ class Remesher {
   // curve between their feet, where they become one line vertex (the flip of the edge and the
   // collapse of the new one, checked as one change). Repair pass only.
   bool try_fold_both_caps_onto_line(TriangleId t);
-  bool try_collapse_to_middle(Corner c);
+  // short_edge: called by the collapse pass for an edge below 1/√2 (else by the repair pass for a
+  // triangle below the floor).
+  bool try_collapse_to_middle(Corner c, bool short_edge = false);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v, TriangleId toward = TriangleId::invalid());
   // To `fraction` of the line's path between v's two line neighbours (the middle by default).
@@ -891,10 +900,12 @@ bool Remesher<Kind>::try_collapse(Corner c, bool merge_ridge_lines) {
 }
 
 template <class Kind>
-bool Remesher<Kind>::try_collapse_to_middle(Corner c) {
-  // Repair only: both ends of an edge between two smooth vertices go to the point of the support
-  // between them. A needle's short edge is refused both ways when the far end would take the
-  // triangles around it out of the envelope; each end moving half the way often stays within it.
+bool Remesher<Kind>::try_collapse_to_middle(Corner c, bool short_edge) {
+  // Both ends of an edge between two smooth vertices go to the point of the support between them.
+  // A needle's short edge is refused both ways when the far end would take the triangles around it
+  // out of the envelope; each end moving half the way often stays within it. Likewise a short
+  // edge in a curved or stretched metric, where either end moving the whole way makes a long edge
+  // or leaves the envelope.
   operation_ = 1;
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
   if ((mesh_.vertex_tags(a) | mesh_.vertex_tags(b)) & (kFixedVertexTags | kLineVertexTags)) return false;
@@ -941,8 +952,21 @@ bool Remesher<Kind>::try_collapse_to_middle(Corner c) {
   // triangles below 0.3, 41 -> 44 without this rule).
   std::size_t new_below_floor = 0;
   for (const Candidate& k : changed_) new_below_floor += quality_of(k) < min_quality_ ? 1 : 0;
+  // In the collapse pass, for a short edge: no more triangles below the floor than before, and no
+  // new edge longer than the pass's guard (the split pass would cut it again).
+  bool refused = short_edge ? new_below_floor > old_below_floor : new_below_floor >= old_below_floor;
+  for (std::size_t i = 0; short_edge && !refused && i < changed_.size(); ++i) {
+    const Candidate& k = changed_[i];
+    for (int j = 0; j < 3; ++j) {
+      const std::uint32_t w = k.vertices[(j + 1) % 3];
+      if (k.vertices[j] == b.index() && Kind::length(middle, mesh_.position(VertexId(w)), metric_of(b.index()), metric_[w]) > collapse_long_edge) {
+        refused = true;
+      }
+    }
+  }
+  if (refused) refuse(RemeshRefusal::kQuality);
   const std::vector<std::uint32_t> no_others;
-  if (changed_.empty() || new_below_floor >= old_below_floor || !check_shapes(changed_, std::min(min_quality_, old_min_quality)) ||
+  if (changed_.empty() || refused || !check_shapes(changed_, std::min(short_edge ? std::max(min_quality_, kMiddleCollapseFloor) : min_quality_, old_min_quality)) ||
       !check_surface(changed_, b.index(), nullptr, cone) || !check_input(old_triangles_, changed_, no_others) ||
       !check_crossings(changed_, old_triangles_)) {
     set_state(b, saved);
@@ -1343,7 +1367,14 @@ std::size_t Remesher<Kind>::collapse_pass() {
       continue;
     }
     const Corner backward = find_edge(b, a);
-    if (backward.valid() && try_collapse(backward)) ++done;
+    if (backward.valid() && try_collapse(backward)) {
+      ++done;
+      continue;
+    }
+    // Else both ends to the middle. Measured over the 28 rows (CORNER_PROXIMITY=1 METRIC_FACTOR=0.5
+    // bench/remesh_table, geometric meshes at 20°): unit edges 0.2-1.6 points higher on every row
+    // (the anisotropic bunny at 0.1% 94.4% -> 96.0%), 3% fewer triangles, below 0.3 29 -> 28.
+    if (forward.valid() && try_collapse_to_middle(forward, true)) ++done;
   }
   return done;
 }

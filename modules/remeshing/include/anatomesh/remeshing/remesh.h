@@ -97,8 +97,9 @@ struct RemeshReport {
   // point of the ridge's curve (the edge flipped, the new edge collapsed; counted in
   // collapse_count too).
   std::size_t double_cap_fold_count = 0;
-  // Repair-pass collapses of an edge between two smooth vertices onto the point of the support
-  // between them, where neither end could take the other (counted in collapse_count too).
+  // Collapses of an edge between two smooth vertices onto the point of the support between them,
+  // where neither end could take the other: a short edge in the collapse pass, an edge of a
+  // triangle below the floor in the repair pass (counted in collapse_count too).
   std::size_t middle_collapse_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusal_counts{};
   FeatureReport features;
