@@ -382,6 +382,30 @@ class Remesher {
   bool has_normal(std::uint32_t v) const { return v == kPending ? pending_normal_ != Vector3{} : normal_[v] != Vector3{}; }
   const Vector3& normal_of(std::uint32_t v) const { return v == kPending ? pending_normal_ : normal_[v]; }
 
+  // A smooth vertex folded onto a line takes the line point's metric and support triangle and, as
+  // every line vertex, no single normal (the cone is then taken at its smooth neighbours). Returns
+  // what it had, for set_state on a refusal.
+  VertexState put_on_line(VertexId v, const CurveLocation& location) {
+    const VertexState saved = state_of(v);
+    set_state(v, {metric_at(location), Vector3{}, curves_.triangle_near(location).index()});
+    return saved;
+  }
+  double worst_quality_of(const std::vector<std::uint32_t>& triangles) const {
+    double worst = 1.0;
+    for (std::uint32_t t : triangles) worst = std::min(worst, quality_of(TriangleId(t)));
+    return worst;
+  }
+  // Where a smooth vertex folds onto the feature line between line vertices a and b: the point at
+  // `fraction` of the line's path (kept off the ends), pulled into the flat envelope. False where
+  // either end has no place on the curves.
+  bool point_on_line(VertexId a, VertexId b, double fraction, CurveLocation& location, Vector3& position) {
+    const CurveLocation &at_a = curve_[a.index()], &at_b = curve_[b.index()];
+    if ((!at_a.edge.valid() && !at_a.vertex.valid()) || (!at_b.edge.valid() && !at_b.vertex.valid())) return false;
+    if (!curves_.point_along(at_a, at_b, std::clamp(fraction, 0.1, 0.9), location)) return false;
+    position = within_flat_envelope(position_at(location), curves_.triangle_near(location));
+    return true;
+  }
+
   // The cone the replaced triangles keep: θ, or their own worst deviation where a coarse input
   // already leaves θ (a unit mesh of a tight curvature can), but never beyond kSplitCone — so an
   // operation never makes the normals worse than they were, and never folds.
@@ -999,29 +1023,18 @@ bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
   if (!o.valid() || mesh_.edge_tags(c) != kEdgeRidge || mesh_.label(t) != mesh_.label(M::triangle_of(o))) return false;
   const VertexId x0 = mesh_.vertex(c), x1 = mesh_.vertex(o), a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
   if (mesh_.vertex_tags(x0) & (kFixedVertexTags | kLineVertexTags | kVertexBoundary)) return false;
-  const CurveLocation &at_a = curve_[a.index()], &at_b = curve_[b.index()];
-  if ((!at_a.edge.valid() && !at_a.vertex.valid()) || (!at_b.edge.valid() && !at_b.vertex.valid())) return false;
   if (check_flip(mesh_, c) != TopologyRefusal::kNone) return false;
   const Vector3 &pa = mesh_.position(a), &pb = mesh_.position(b), &p1 = mesh_.position(x1);
-  const double fraction = std::clamp(dot(mesh_.position(x0) - pa, pb - pa) / squared_norm(pb - pa), 0.1, 0.9);
   CurveLocation location;
-  if (!curves_.point_along(at_a, at_b, fraction, location)) return false;
-  const Vector3 foot = within_flat_envelope(position_at(location), curves_.triangle_near(location));
+  Vector3 foot;
+  if (!point_on_line(a, b, dot(mesh_.position(x0) - pa, pb - pa) / squared_norm(pb - pa), location, foot)) return false;
   gather_ball(x0, ball_);
   const TriangleId t1 = M::triangle_of(o);
   old_triangles_.assign(ball_.begin(), ball_.end());
   old_triangles_.push_back(t1.index());
-  double old_min_quality = 1.0;
-  for (std::uint32_t k : old_triangles_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(k)));
-  const double cone = cone_of(old_triangles_);
-  const VertexState saved = state_of(x0);
-  const auto restore = [&] {
-    set_state(x0, saved);
-    return false;
-  };
-  // On the line x0 has no single normal, as every line vertex (the cone is then taken at its
-  // smooth neighbours).
-  set_state(x0, {metric_at(location), Vector3{}, curves_.triangle_near(location).index()});
+  const double old_min_quality = worst_quality_of(old_triangles_), cone = cone_of(old_triangles_);
+  const VertexState saved = put_on_line(x0, location);
+  const auto restore = [&] { return set_state(x0, saved), false; };
   // The flipped pair first (check_surface reads the moved vertex from the first), as flip_edge
   // makes them: T0 = (x0, a, x1), T1 = (x1, b, x0); then the rest of x0's ball, x0 at the foot.
   changed_.clear();
@@ -1077,8 +1090,6 @@ bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
   if ((mesh_.vertex_tags(x0) | mesh_.vertex_tags(x1)) & kNotSmooth) return false;
   if ((mesh_.vertex_tags(a) | mesh_.vertex_tags(b)) & kVertexNonManifold) return false;
   if (mesh_.is_boundary_vertex(a) && mesh_.is_boundary_vertex(b)) return false;  // the collapse would pinch the boundary
-  const CurveLocation &at_a = curve_[a.index()], &at_b = curve_[b.index()];
-  if ((!at_a.edge.valid() && !at_a.vertex.valid()) || (!at_b.edge.valid() && !at_b.vertex.valid())) return false;
   // Topology, as the flip then the collapse would see it: x0 and x1 not yet neighbours and sharing
   // only a and b (the link condition of the new edge), a and b each losing two triangles, and the
   // component keeping more than four vertices.
@@ -1103,26 +1114,19 @@ bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
   const Vector3 &pa = mesh_.position(a), &pb = mesh_.position(b);
   const double along = 0.5 * dot(mesh_.position(x0) + mesh_.position(x1) - 2.0 * pa, pb - pa) / squared_norm(pb - pa);
   CurveLocation location;
-  if (!curves_.point_along(at_a, at_b, std::clamp(along, 0.1, 0.9), location)) {
+  Vector3 foot;
+  if (!point_on_line(a, b, along, location, foot)) {
     refuse(RemeshRefusal::kFeature);
     return false;
   }
-  const Vector3 foot = within_flat_envelope(position_at(location), curves_.triangle_near(location));
   const TriangleId t1 = M::triangle_of(o);
   gather_ball(x0, ball_);
   gather_ball(x1, others_);
   old_triangles_ = ball_;
   old_triangles_.insert(old_triangles_.end(), others_.begin(), others_.end());
-  double old_min_quality = 1.0;
-  for (std::uint32_t k : old_triangles_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(k)));
-  const double cone = cone_of(old_triangles_);
-  const VertexState saved = state_of(x0);
-  const auto restore = [&] {
-    set_state(x0, saved);
-    return false;
-  };
-  // On the line x0 has no single normal, as every line vertex.
-  set_state(x0, {metric_at(location), Vector3{}, curves_.triangle_near(location).index()});
+  const double old_min_quality = worst_quality_of(old_triangles_), cone = cone_of(old_triangles_);
+  const VertexState saved = put_on_line(x0, location);
+  const auto restore = [&] { return set_state(x0, saved), false; };
   changed_.clear();
   for (std::uint32_t k : ball_) {
     if (TriangleId(k) != t) changed_.push_back(candidate_of(TriangleId(k), x0, foot));
