@@ -63,7 +63,8 @@ constexpr double kRepairCollapseLongEdge = std::numeric_limits<double>::infinity
 // lower), so that it does not spend the quality the repair pass works for. Measured over the 28
 // rows at 20° (see collapse_pass): with the floor at 0.3 the built-in demo's worst triangle fell
 // 0.415 -> 0.368; at 0.4 it is 0.580, the rows' unit edges and triangles below 0.3 (28) as at 0.3;
-// at the worst replaced (no floor of its own) 34 below 0.3 and unit edges up to 0.7 point lower.
+// at the worst replaced (no floor of its own) 34 below 0.3 and unit edges up to 0.7 point lower;
+// at 0.5, over the rows at 30°, 98 below 0.3 instead of 88 (the brain's worst 0.138 -> 0.053).
 constexpr double kMiddleCollapseFloor = 0.4;
 // A split may make thin triangles (a long edge of a flat triangle); the flips and relocations
 // after it repair them, so it refuses only what is nearly flat.
