@@ -24,6 +24,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
@@ -395,6 +396,36 @@ class Remesher {
     double worst = 1.0;
     for (std::uint32_t t : triangles) worst = std::min(worst, quality_of(TriangleId(t)));
     return worst;
+  }
+  double worst_quality_of(const std::vector<Candidate>& candidates) const {
+    double worst = 1.0;
+    for (const Candidate& k : candidates) worst = std::min(worst, quality_of(k));
+    return worst;
+  }
+  // The corner of t with the widest angle (the one opposite its longest edge), and its cosine.
+  std::pair<int, double> widest_corner(TriangleId t) const {
+    std::pair<int, double> widest{0, 2.0};
+    for (int i = 0; i < 3; ++i) {
+      const Corner k = M::corner(t, i);
+      const Vector3 p = mesh_.position(mesh_.vertex(k));
+      const Vector3 u = mesh_.position(mesh_.vertex(M::next(k))) - p, w = mesh_.position(mesh_.vertex(M::prev(k))) - p;
+      const double cosine = dot(u, w) / (norm(u) * norm(w));
+      if (cosine < widest.second) widest = {i, cosine};
+    }
+    return widest;
+  }
+  // A collapse that leaves b at `at`: whether one of b's new edges is longer than the collapses'
+  // guard (the split pass would cut it again: MMG's guard against cycling).
+  bool makes_long_edge(const std::vector<Candidate>& changed, VertexId b, const Vector3& at) const {
+    for (const Candidate& k : changed) {
+      for (int i = 0; i < 3; ++i) {
+        const std::uint32_t w = k.vertices[(i + 1) % 3];
+        if (k.vertices[i] == b.index() && Kind::length(at, mesh_.position(VertexId(w)), metric_[b.index()], metric_[w]) > collapse_long_edge) {
+          return true;
+        }
+      }
+    }
+    return false;
   }
   // Where a smooth vertex folds onto the feature line between line vertices a and b: the point at
   // `fraction` of the line's path (kept off the ends), pulled into the flat envelope. False where
@@ -885,14 +916,9 @@ bool Remesher<Kind>::try_collapse(Corner c, bool merge_ridge_lines) {
     if (TriangleId(t) == t0 || TriangleId(t) == t1) continue;
     changed_.push_back(candidate_of(TriangleId(t), b, pb, a));
   }
-  // No new edge may be long: the split pass would cut it again (MMG's guard against cycling).
-  for (const Candidate& k : changed_) {
-    for (int i = 0; i < 3; ++i) {
-      if (k.vertices[i] == b.index() && length(b, VertexId(k.vertices[(i + 1) % 3])) > collapse_long_edge) {
-        refuse(RemeshRefusal::kQuality);
-        return false;
-      }
-    }
+  if (makes_long_edge(changed_, b, pb)) {
+    refuse(RemeshRefusal::kQuality);
+    return false;
   }
   if (!check_shapes(changed_, std::min(min_quality_, old_min_quality))) return false;
   if (check_collapse(mesh_, c) != TopologyRefusal::kNone) {
@@ -979,19 +1005,12 @@ bool Remesher<Kind>::try_collapse_to_middle(Corner c, bool short_edge) {
   for (const Candidate& k : changed_) new_below_floor += quality_of(k) < min_quality_ ? 1 : 0;
   // In the collapse pass, for a short edge: no more triangles below the floor than before, and no
   // new edge longer than the pass's guard (the split pass would cut it again).
-  bool refused = short_edge ? new_below_floor > old_below_floor : new_below_floor >= old_below_floor;
-  for (std::size_t i = 0; short_edge && !refused && i < changed_.size(); ++i) {
-    const Candidate& k = changed_[i];
-    for (int j = 0; j < 3; ++j) {
-      const std::uint32_t w = k.vertices[(j + 1) % 3];
-      if (k.vertices[j] == b.index() && Kind::length(middle, mesh_.position(VertexId(w)), metric_of(b.index()), metric_[w]) > collapse_long_edge) {
-        refused = true;
-      }
-    }
-  }
+  const bool refused = short_edge ? new_below_floor > old_below_floor || makes_long_edge(changed_, b, middle)
+                                   : new_below_floor >= old_below_floor;
   if (refused) refuse(RemeshRefusal::kQuality);
+  const double floor = std::min(short_edge ? std::max(min_quality_, kMiddleCollapseFloor) : min_quality_, old_min_quality);
   const std::vector<std::uint32_t> no_others;
-  if (changed_.empty() || refused || !check_shapes(changed_, std::min(short_edge ? std::max(min_quality_, kMiddleCollapseFloor) : min_quality_, old_min_quality)) ||
+  if (changed_.empty() || refused || !check_shapes(changed_, floor) ||
       !check_surface(changed_, b.index(), nullptr, cone) || !check_input(old_triangles_, changed_, no_others) ||
       !check_crossings(changed_, old_triangles_)) {
     set_state(b, saved);
@@ -1010,14 +1029,8 @@ template <class Kind>
 bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
   operation_ = 2;
   // The obtuse corner (beyond 120°), opposite the long edge.
-  int obtuse = -1;
-  for (int i = 0; i < 3; ++i) {
-    const Corner k = M::corner(t, i);
-    const Vector3 p = mesh_.position(mesh_.vertex(k));
-    const Vector3 u = mesh_.position(mesh_.vertex(M::next(k))) - p, w = mesh_.position(mesh_.vertex(M::prev(k))) - p;
-    if (dot(u, w) < -0.5 * norm(u) * norm(w)) obtuse = i;
-  }
-  if (obtuse < 0) return false;
+  const auto [obtuse, cosine] = widest_corner(t);
+  if (!(cosine < -0.5)) return false;
   const Corner c = M::corner(t, obtuse);
   const Corner o = mesh_.opposite(c);
   // A ridge only: across a label interface the flip would move the labels; required edges stay.
@@ -1035,7 +1048,7 @@ bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
   old_triangles_.push_back(t1.index());
   const double old_min_quality = worst_quality_of(old_triangles_), cone = cone_of(old_triangles_);
   const VertexState saved = put_on_line(x0, location);
-  const auto restore = [&] { return set_state(x0, saved), false; };
+  const auto restore = [&] { set_state(x0, saved); return false; };
   // The flipped pair first (check_surface reads the moved vertex from the first), as flip_edge
   // makes them: T0 = (x0, a, x1), T1 = (x1, b, x0); then the rest of x0's ball, x0 at the foot.
   changed_.clear();
@@ -1044,9 +1057,7 @@ bool Remesher<Kind>::try_fold_cap_onto_line(TriangleId t) {
   for (std::uint32_t k : ball_) {
     if (TriangleId(k) != t) changed_.push_back(candidate_of(TriangleId(k), x0, foot));
   }
-  double new_min_quality = 1.0;
-  for (const Candidate& k : changed_) new_min_quality = std::min(new_min_quality, quality_of(k));
-  if (!(new_min_quality > old_min_quality)) return restore();
+  if (!(worst_quality_of(changed_) > old_min_quality)) return restore();
   if (!check_shapes(changed_, std::min(min_quality_, old_min_quality))) return restore();
   const Vector3 new_edge[2] = {foot, p1};
   if (!check_surface(changed_, x0.index(), new_edge, cone)) return restore();
@@ -1071,19 +1082,7 @@ bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
   operation_ = 1;
   // The long edge: the one opposite the widest angle, which must be a ridge between two triangles
   // of one label (the labels are not moved), its apexes both smooth.
-  int widest = 0;
-  double widest_cosine = 2.0;
-  for (int i = 0; i < 3; ++i) {
-    const Corner k = M::corner(t, i);
-    const Vector3 p = mesh_.position(mesh_.vertex(k));
-    const Vector3 u = mesh_.position(mesh_.vertex(M::next(k))) - p, w = mesh_.position(mesh_.vertex(M::prev(k))) - p;
-    const double cosine = dot(u, w) / (norm(u) * norm(w));
-    if (cosine < widest_cosine) {
-      widest_cosine = cosine;
-      widest = i;
-    }
-  }
-  const Corner c = M::corner(t, widest);
+  const Corner c = M::corner(t, widest_corner(t).first);
   const Corner o = mesh_.opposite(c);
   if (!o.valid() || mesh_.edge_tags(c) != kEdgeRidge || mesh_.label(t) != mesh_.label(M::triangle_of(o))) return false;
   const VertexId x0 = mesh_.vertex(c), x1 = mesh_.vertex(o), a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
@@ -1101,13 +1100,11 @@ bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
   neighbours_.clear();
   mesh_.for_each_corner_around(x0, [&](Corner k) { neighbours_.push_back(mesh_.vertex(M::next(k)).index()); });
   int common = 0;
-  std::size_t x1_valence = 0;
   mesh_.for_each_corner_around(x1, [&](Corner k) {
-    ++x1_valence;
     common += std::find(neighbours_.begin(), neighbours_.end(), mesh_.vertex(M::next(k)).index()) != neighbours_.end();
   });
-  if (common != 2 || mesh_.valence(a) < 5 || mesh_.valence(b) < 5 || neighbours_.size() + x1_valence <= 6 ||
-      neighbours_.size() + x1_valence > 60) {
+  const std::size_t both_valences = neighbours_.size() + static_cast<std::size_t>(mesh_.valence(x1));
+  if (common != 2 || mesh_.valence(a) < 5 || mesh_.valence(b) < 5 || both_valences <= 6 || both_valences > 60) {
     refuse(RemeshRefusal::kTopology);
     return false;
   }
@@ -1127,7 +1124,7 @@ bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
   old_triangles_.insert(old_triangles_.end(), others_.begin(), others_.end());
   const double old_min_quality = worst_quality_of(old_triangles_), cone = cone_of(old_triangles_);
   const VertexState saved = put_on_line(x0, location);
-  const auto restore = [&] { return set_state(x0, saved), false; };
+  const auto restore = [&] { set_state(x0, saved); return false; };
   changed_.clear();
   for (std::uint32_t k : ball_) {
     if (TriangleId(k) != t) changed_.push_back(candidate_of(TriangleId(k), x0, foot));
@@ -1135,9 +1132,7 @@ bool Remesher<Kind>::try_fold_both_caps_onto_line(TriangleId t) {
   for (std::uint32_t k : others_) {
     if (TriangleId(k) != t1) changed_.push_back(candidate_of(TriangleId(k), x0, foot, x1));
   }
-  double new_min_quality = 1.0;
-  for (const Candidate& k : changed_) new_min_quality = std::min(new_min_quality, quality_of(k));
-  if (!(new_min_quality > old_min_quality)) {
+  if (!(worst_quality_of(changed_) > old_min_quality)) {
     refuse(RemeshRefusal::kQuality);
     return restore();
   }
