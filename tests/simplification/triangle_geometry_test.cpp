@@ -84,6 +84,54 @@ TEST(TriangleGeometry, FanOnATiltedFlatFaceDoesNotCrossItself) {
   EXPECT_TRUE(overlap_beyond_contact(piercing, piercing_vertices, pierced.data(), pierced_vertices.data()));
 }
 
+// The plane exit of overlap_beyond_contact (clearly_apart_at_contact) must never contradict the
+// tests it lets a pair skip: for random pairs that share one vertex, when it says the pair only
+// touches, neither triangle's edge opposite the shared vertex may meet the other triangle (the
+// exact test); for pairs that share an edge, the shrunken separating-axis test must agree. And a
+// fin folded flat over its neighbour across the shared edge must still be found.
+TEST(TriangleGeometry, PlaneExitNeverContradictsTheExactContactTests) {
+  std::mt19937 generator(11);
+  std::uniform_real_distribution<double> coordinate(-1.0, 1.0);
+  const auto random_point = [&] { return Vector3{coordinate(generator), coordinate(generator), coordinate(generator)}; };
+  const auto shrunk = [](const std::array<Vector3, 3>& t) {
+    const Vector3 centre = (t[0] + t[1] + t[2]) / 3.0;
+    std::array<Vector3, 3> result;
+    for (int i = 0; i < 3; ++i) result[i] = t[i] + 1e-4 * (centre - t[i]);
+    return result;
+  };
+  int exits_at_a_vertex = 0, exits_at_an_edge = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vector3 v = random_point(), p = random_point(), q = random_point(), r = random_point(), s = random_point();
+    // One shared vertex, at index 0 of both.
+    const std::array<Vector3, 3> first{v, p, q}, second{v, r, s};
+    if (clearly_apart_at_contact(first.data(), 1, second.data(), 1)) {
+      ++exits_at_a_vertex;
+      EXPECT_FALSE(segment_meets_triangle(p, q, v, r, s)) << "trial " << trial;
+      EXPECT_FALSE(segment_meets_triangle(r, s, v, p, q)) << "trial " << trial;
+      EXPECT_FALSE(overlap_beyond_contact(first, {0, 1, 2}, second.data(), std::array<std::uint32_t, 3>{0, 3, 4}.data()));
+    }
+    // A shared edge p-q (indices 1 and 2 of the first, 0 and 2 of the second).
+    const std::array<Vector3, 3> fin{v, p, q}, neighbour{q, r, p};
+    if (clearly_apart_at_contact(fin.data(), 6, neighbour.data(), 5)) {
+      ++exits_at_an_edge;
+      const auto a = shrunk(fin), b = shrunk(neighbour);
+      EXPECT_FALSE(triangles_overlap(a.data(), b.data())) << "trial " << trial;
+    }
+  }
+  // Random pairs leave by the exit often, or the test above tested little.
+  EXPECT_GT(exits_at_a_vertex, 2000);
+  EXPECT_GT(exits_at_an_edge, 15000);
+  // Folded flat: the neighbour's far vertex on the fin's side of the shared edge, in its plane.
+  const std::array<Vector3, 3> fin{Vector3{0, 0, 0}, Vector3{1, 0, 0}, Vector3{0, 1, 0}};
+  const std::array<Vector3, 3> folded{Vector3{0, 1, 0}, Vector3{0.3, 0.3, 0}, Vector3{1, 0, 0}};
+  EXPECT_FALSE(clearly_apart_at_contact(fin.data(), 6, folded.data(), 5));
+  EXPECT_TRUE(overlap_beyond_contact(fin, {0, 1, 2}, folded.data(), std::array<std::uint32_t, 3>{2, 3, 1}.data()));
+  // Tilted a little out of the plane, the same pair only touches along the edge.
+  const std::array<Vector3, 3> tilted{Vector3{0, 1, 0}, Vector3{0.3, 0.3, 0.01}, Vector3{1, 0, 0}};
+  EXPECT_TRUE(clearly_apart_at_contact(fin.data(), 6, tilted.data(), 5));
+  EXPECT_FALSE(overlap_beyond_contact(fin, {0, 1, 2}, tilted.data(), std::array<std::uint32_t, 3>{2, 3, 1}.data()));
+}
+
 // The prepared distance must equal the general routine, inside, beyond edges and beyond
 // vertices, for random triangles including obtuse and thin ones.
 TEST(TriangleGeometry, PreparedDistanceMatchesTheGeneralRoutine) {

@@ -114,9 +114,15 @@ class Simplifier {
         cos_normal_(std::cos(options.normal_angle_deg * std::acos(-1.0) / 180.0)),
         min_quality_(options.min_quality),
         cos_cone_(cos_normal_) {
+    Stopwatch watch;
     build_reference();
+    reference_seconds = watch.seconds();
+    watch = Stopwatch();
     build_samples();  // already in the order sort_samples makes
+    samples_seconds = watch.seconds();
+    watch = Stopwatch();
     build_grid();
+    grid_seconds = watch.seconds();
   }
 
   void collapse_pass();
@@ -125,6 +131,8 @@ class Simplifier {
   void relocation_pass();
 
   std::size_t collapses = 0, flips = 0, relocations = 0, ridge_merges = 0;
+  std::size_t sample_count() const { return sample_position_.size(); }
+  double reference_seconds = 0.0, samples_seconds = 0.0, grid_seconds = 0.0;  // the setup's parts
   std::array<std::size_t, static_cast<std::size_t>(SimplifyRefusal::kCount)> refusals{};
 
  private:
@@ -161,6 +169,20 @@ class Simplifier {
   bool try_collapse(Corner c, bool merge_ridge_lines = false);
   bool try_flip(Corner c, double required_gain);
   void push_edges_around(VertexId v);
+  // After a commit: every vertex of a triangle that the commit changed or gave samples to.
+  void stamp_vertices_around(VertexId v);
+  void stamp_vertex(VertexId v) { changed_at_[v.index()] = commit_count_; }
+  // Whether an attempt refused at commit `refused_at` (kNone: never tried) may now pass: some
+  // triangle at v changed since.
+  bool changed_since(std::uint32_t refused_at, VertexId v) const { return refused_at == kNone || changed_at_[v.index()] > refused_at; }
+  // The same for an attempt at the edge of corner c: at its ends, or at the vertices opposite it,
+  // whose valences and rings the topology checks read.
+  bool edge_changed_since(std::uint32_t refused_at, Corner c) const {
+    if (refused_at == kNone) return true;
+    const Corner o = mesh_.opposite(c);
+    return changed_since(refused_at, mesh_.vertex(M::next(c))) || changed_since(refused_at, mesh_.vertex(M::prev(c))) ||
+           changed_since(refused_at, mesh_.vertex(c)) || (o.valid() && changed_since(refused_at, mesh_.vertex(o)));
+  }
 
   SurfaceMesh& mesh_;
   const double epsilon_, epsilon_squared_, cos_normal_, min_quality_;
@@ -180,6 +202,21 @@ class Simplifier {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edge_scratch_;
   std::vector<PreparedTriangle> prepared_changed_, prepared_neighbours_;
   std::vector<std::uint32_t> vertex_version_;
+  // Refused attempts are not made again while nothing they read has changed. An attempt at edge
+  // ab (a collapse either way, a flip) reads the triangles at a and b, their samples and their
+  // vertices' positions and normals, and the rings of the vertices opposite ab (valences, the
+  // flip's new edge); a relocation of v reads the triangles at v. Each commit stamps every
+  // vertex of the triangles it changed or moved samples to (commit_count_, from 1), and an
+  // attempt is made again only when one of those four vertices (v) carries a stamp newer than
+  // its refusal.
+  // The passes after the first had repeated every refused attempt of the one before, and few
+  // of those had anything new to read (the frog liver's later passes were a fifth of its time).
+  // Self-intersection is the one check that reads farther (any triangle whose box meets the
+  // change's): skipping an attempt there can only leave a collapse undone, never a crossing.
+  std::uint32_t commit_count_ = 1;
+  std::vector<std::uint32_t> changed_at_;                              // per vertex
+  std::vector<std::uint32_t> collapse_refused_at_, flip_refused_at_;  // per corner, kNone if never
+  std::vector<std::uint32_t> relocation_refused_at_;                  // per vertex, kNone if never
   // One entry per edge (both directions are tried when it comes up), its squared length in
   // single precision: 16 bytes, against 24 bytes per direction before.
   struct QueueEntry {
@@ -357,6 +394,10 @@ void Simplifier::build_reference() {
   for (std::uint32_t v = 0; v < vertex_count; ++v) vertex_hint_[v] = M::triangle_of(mesh_.vertex_corner(VertexId(v))).index();
   vertex_normal_ = reference_.vertex_normals;
   vertex_version_.assign(vertex_count, 0);
+  changed_at_.assign(vertex_count, 0);
+  relocation_refused_at_.assign(vertex_count, kNone);
+  collapse_refused_at_.assign(3 * static_cast<std::size_t>(triangle_count), kNone);
+  flip_refused_at_.assign(3 * static_cast<std::size_t>(triangle_count), kNone);
 }
 
 void Simplifier::build_samples() {
@@ -731,6 +772,8 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   collapse_edge(mesh_, c);
   ++collapses;
   ++vertex_version_[b.index()];
+  // b's triangles are now the changed ones and the neighbours that may have taken samples.
+  stamp_vertices_around(b);
   if (merge_ridge_lines) {
     ++ridge_merges;
     for (VertexId v : {b, apex, other_apex}) {
@@ -738,6 +781,13 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
     }
   }
   return true;
+}
+
+void Simplifier::stamp_vertices_around(VertexId v) {
+  ++commit_count_;
+  mesh_.for_each_corner_around(v, [&](Corner c) {
+    for (std::uint32_t u : mesh_.triangle(M::triangle_of(c))) stamp_vertex(VertexId(u));
+  });
 }
 
 void Simplifier::push_edge(Corner edge) {
@@ -778,6 +828,9 @@ void Simplifier::collapse_pass() {
     const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c));
     if (vertex_version_[a.index()] != entry.version_a || vertex_version_[b.index()] != entry.version_b) continue;
     if (static_cast<float>(squared_norm(mesh_.position(a) - mesh_.position(b))) != entry.squared_length) continue;
+    // Refused before and nothing it reads has changed since. The test is made here and not when
+    // the queue is filled: an edge may change before its turn comes.
+    if (!edge_changed_since(collapse_refused_at_[c.index()], c)) continue;
     // a onto b first, then b onto a (the corner across the edge, in the other triangle).
     VertexId survivor = b;
     bool collapsed = try_collapse(c);
@@ -787,6 +840,10 @@ void Simplifier::collapse_pass() {
         collapsed = true;
         survivor = a;
       }
+    }
+    if (!collapsed) {
+      collapse_refused_at_[c.index()] = commit_count_;
+      if (const Corner o = mesh_.opposite(c); o.valid()) collapse_refused_at_[o.index()] = commit_count_;
     }
     if (collapsed) {
       push_edges_around(survivor);
@@ -804,8 +861,9 @@ void Simplifier::flip_pass() {
     if (!mesh_.is_triangle_alive(M::triangle_of(corner))) continue;
     const Corner o = mesh_.opposite(corner);
     if (!o.valid() || o.index() < c) continue;
+    if (!edge_changed_since(flip_refused_at_[c], corner)) continue;
     // Flip only for a clear gain, so flips cannot cycle.
-    try_flip(corner, 1.05);
+    if (!try_flip(corner, 1.05)) flip_refused_at_[c] = commit_count_;
   }
 }
 
@@ -833,7 +891,11 @@ bool Simplifier::try_flip(Corner corner, double required_gain) {
     update_grid(changed_, TriangleId::invalid(), TriangleId::invalid());
     flip_edge(mesh_, corner);
     ++flips;
-    for (VertexId v : {x0, x1, a, b}) ++vertex_version_[v.index()];
+    ++commit_count_;
+    for (VertexId v : {x0, x1, a, b}) {
+      ++vertex_version_[v.index()];
+      stamp_vertex(v);
+    }
   }
   return true;
 }
@@ -877,6 +939,9 @@ void Simplifier::relocation_pass() {
   for (std::uint32_t vi = 0; vi < mesh_.vertex_slot_count(); ++vi) {
     const VertexId v(vi);
     if (!mesh_.is_vertex_alive(v) || (mesh_.vertex_tags(v) & (kVertexRidge | kVertexCorner | kVertexRequired | kVertexBoundary | kVertexNonManifold))) continue;
+    if (!changed_since(relocation_refused_at_[vi], v)) continue;
+    // Refused unless committed below (the commit stamps v, which clears this).
+    relocation_refused_at_[vi] = commit_count_;
     gather_ball(v, ball_);
     Vector3 centroid;
     double old_min_quality = 1.0;
@@ -920,6 +985,7 @@ void Simplifier::relocation_pass() {
     mesh_.set_position(v, target);
     ++relocations;
     ++vertex_version_[vi];
+    stamp_vertices_around(v);
   }
 }
 
@@ -958,10 +1024,14 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
   report.input_vertex_count = mesh.vertex_count();
   report.input_triangle_count = mesh.triangle_count();
   report.hausdorff_mm = epsilon;
+  const Stopwatch features_watch;
   report.features = detect_features(mesh, {.ridge_angle_deg = options.ridge_angle_deg});
+  const double features_seconds = features_watch.seconds();
   const Stopwatch setup_watch;
   Simplifier simplifier(mesh, options, epsilon);
-  logger.debug("simplify: setup " + std::to_string(setup_watch.seconds()) + " s");
+  logger.debug("simplify: features " + std::to_string(features_seconds) + " s; setup " + std::to_string(setup_watch.seconds()) +
+               " s (reference " + std::to_string(simplifier.reference_seconds) + " s, " + std::to_string(simplifier.sample_count()) +
+               " input samples " + std::to_string(simplifier.samples_seconds) + " s, grid " + std::to_string(simplifier.grid_seconds) + " s)");
   for (int pass = 0; pass < options.passes; ++pass) {
     const std::size_t before = simplifier.collapses + simplifier.flips + simplifier.relocations;
     Stopwatch watch;

@@ -260,6 +260,38 @@ inline bool triangles_overlap(const Vector3* t, const Vector3* u) {
   return true;
 }
 
+// Whether two triangles with shared vertices (bits of the masks; one or two shared) can only
+// touch, decided from the first one's plane: two that share an edge and are not coplanar meet
+// on the line of that edge, that is on the edge; two that share one vertex meet only there when
+// the second's other two vertices lie strictly on one side of the first's plane. Most pairs the
+// self-intersection guards test are neighbours on a smooth surface, and overlap_beyond_contact
+// lets them go here before its own tests (those were a sixth of the simplifier's instructions
+// on the frog liver, callgrind). "Strictly" is a height above a relative 1e-8 of the pair's
+// size, far above rounding, so that this exit never decides a case the tests below would decide
+// otherwise; nearer the plane they decide.
+inline bool clearly_apart_at_contact(const Vector3* first, int first_mask, const Vector3* second, int second_mask) {
+  const int first_shared = (first_mask & 1) ? 0 : ((first_mask & 2) ? 1 : 2);
+  const Vector3& origin = first[first_shared];
+  const Vector3 edge_one = first[(first_shared + 1) % 3] - origin, edge_two = first[(first_shared + 2) % 3] - origin;
+  const Vector3 normal = cross(edge_one, edge_two);
+  const double normal_squared = squared_norm(normal);
+  double size_squared = std::max(squared_norm(edge_one), squared_norm(edge_two));
+  double low = 0.0, high = 0.0;
+  int count = 0;
+  for (int j = 0; j < 3; ++j) {
+    if (second_mask & (1 << j)) continue;
+    const Vector3 offset = second[j] - origin;
+    size_squared = std::max(size_squared, squared_norm(offset));
+    const double height = dot(normal, offset);
+    low = count == 0 ? height : std::min(low, height);
+    high = count == 0 ? height : std::max(high, height);
+    ++count;
+  }
+  const double tolerance_squared = 1e-16 * normal_squared * size_squared;
+  if (!(normal_squared > 0.0)) return false;
+  return (low > 0.0 && low * low > tolerance_squared) || (high < 0.0 && high * high > tolerance_squared);
+}
+
 // Triangles that share vertices touch there; shrinking both a little toward their centroids
 // separates a mere contact from a real overlap (a fan folding over itself, a fin folded back
 // over a shared edge), which the separating-axis test then sees. Shrinking also separates a
@@ -270,17 +302,26 @@ inline bool triangles_overlap(const Vector3* t, const Vector3* u) {
 // lies on an opposite edge).
 inline bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const std::array<std::uint32_t, 3>& first_vertices,
                             const Vector3* second, const std::uint32_t* second_vertices) {
-  int shared_vertices = 0, first_shared = -1, second_shared = -1;
+  int shared_vertices = 0, first_shared = -1, second_shared = -1, first_mask = 0, second_mask = 0;
+  bool same_positions = true;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       if (first_vertices[i] == second_vertices[j]) {
         ++shared_vertices;
         first_shared = i;
         second_shared = j;
+        first_mask |= 1 << i;
+        second_mask |= 1 << j;
+        same_positions = same_positions && first[i] == second[j];
       }
     }
   }
   if (shared_vertices == 0) return triangles_overlap(first.data(), second);
+  if ((shared_vertices == 1 || shared_vertices == 2) && same_positions &&
+      (clearly_apart_at_contact(first.data(), first_mask, second, second_mask) ||
+       (shared_vertices == 1 && clearly_apart_at_contact(second, second_mask, first.data(), first_mask)))) {
+    return false;
+  }
   if (shared_vertices == 1) {
     const Vector3 &p = first[(first_shared + 1) % 3], &q = first[(first_shared + 2) % 3];
     const Vector3 &r = second[(second_shared + 1) % 3], &s = second[(second_shared + 2) % 3];
