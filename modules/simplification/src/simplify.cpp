@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "anatomesh/core/error.h"
+#include "anatomesh/core/large_buffer.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/core/tolerance.h"
 #include "anatomesh/core/topology.h"
@@ -29,6 +30,10 @@ namespace anatomesh {
 namespace {
 
 using M = SurfaceMesh;
+// The arrays of one entry per input sample or input triangle: tens of megabytes, filled once
+// (large_buffer.h says why they get huge pages).
+template <class T>
+using LargeArray = std::vector<T, LargeBufferAllocator<T>>;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 // Both envelope checks are exact only at their samples; between samples the distance can rise a
@@ -55,7 +60,7 @@ struct Reference {
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;
 
   // Triangles prepared for distance queries, contiguous: the walks read them in the innermost loop.
-  std::vector<PreparedTriangle> prepared;
+  LargeArray<PreparedTriangle> prepared;
 
   // Unit normals, computed once: the normal cone at a feature vertex reads those of all its input
   // triangles for every triangle of every candidate (the shape checks, which computed them
@@ -191,10 +196,11 @@ class Simplifier {
   std::vector<std::uint32_t> vertex_hint_;   // a reference triangle near each current vertex
   std::vector<Vector3> vertex_normal_;       // reference normal carried by each current vertex
   // Input samples: position, current triangle, and an intrusive list per current triangle.
-  std::vector<Vector3> sample_position_;
-  std::vector<Vector3> sort_positions_;                 // sort_samples' scratch
-  std::vector<std::uint32_t> sort_order_, sort_lengths_;  // sort_samples' scratch
-  std::vector<std::uint32_t> sample_triangle_, sample_next_, triangle_first_sample_;
+  LargeArray<Vector3> sample_position_;
+  LargeArray<Vector3> sort_positions_;                 // sort_samples' scratch
+  LargeArray<std::uint32_t> sort_order_, sort_lengths_;  // sort_samples' scratch
+  LargeArray<std::uint32_t> sample_triangle_, sample_next_;
+  std::vector<std::uint32_t> triangle_first_sample_;
   // Workspace, reused so the hot loops do not allocate.
   std::vector<std::uint32_t> ball_, old_triangles_, neighbour_triangles_, pending_samples_, pending_targets_;
   std::vector<Candidate> changed_;
@@ -307,8 +313,8 @@ void Simplifier::sort_samples() {
   // the triangle count).
   // The scratch buffers are members, swapped with the live ones: from the second call on, their
   // pages are already mapped (fresh buffers cost a page fault per 4 KB, ~3% of the whole run).
-  std::vector<std::uint32_t>& order = sort_order_;
-  std::vector<std::uint32_t>& lengths = sort_lengths_;
+  LargeArray<std::uint32_t>& order = sort_order_;
+  LargeArray<std::uint32_t>& lengths = sort_lengths_;
   order.clear();
   lengths.assign(triangle_first_sample_.size(), 0);
   for (std::uint32_t t = 0; t < triangle_first_sample_.size(); ++t) {
@@ -317,7 +323,7 @@ void Simplifier::sort_samples() {
       ++lengths[t];
     }
   }
-  std::vector<Vector3>& positions = sort_positions_;
+  LargeArray<Vector3>& positions = sort_positions_;
   positions.resize(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) positions[i] = sample_position_[order[i]];
   std::swap(sample_position_, positions);
