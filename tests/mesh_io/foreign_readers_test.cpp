@@ -30,7 +30,9 @@ vtkSmartPointer<vtkPolyData> read_with_vtk(const std::filesystem::path& path) {
 void expect_same_surface(const SurfaceMesh& ours, vtkPolyData* theirs, bool merged_points) {
   ASSERT_NE(theirs, nullptr);
   EXPECT_EQ(static_cast<std::size_t>(theirs->GetNumberOfPolys()), ours.triangle_count());
-  if (merged_points) EXPECT_EQ(static_cast<std::size_t>(theirs->GetNumberOfPoints()), ours.vertex_count());
+  if (merged_points) {
+    EXPECT_EQ(static_cast<std::size_t>(theirs->GetNumberOfPoints()), ours.vertex_count());
+  }
   // Every corner of every triangle where we put it (single-precision formats round).
   const vtkIdType* ids = nullptr;
   vtkIdType size = 0;

@@ -146,7 +146,9 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   EXPECT_EQ(stage["remeshing"]["anisotropic"].get<bool>(), anisotropic);
   // The sulcal creases are where two caps lean on one ridge edge from both sides (measured
   // isotropic, twelfth session: one such pair folded onto the ridge, min quality 0.138).
-  if (!anisotropic) EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
+  if (!anisotropic) {
+    EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
+  }
   const auto& unit = stage["remeshing"]["output_in_metric"];
   EXPECT_GE(unit["fraction_unit_edges"].get<double>(), anisotropic ? 0.94 : 0.95);
   EXPECT_GE(unit["mean_quality"].get<double>(), anisotropic ? 0.88 : 0.9);

@@ -151,6 +151,12 @@ class Simplifier {
   // Checks shared by every operation; `removed` triangles are about to disappear, `changed` are
   // the triangles after the operation, `neighbours` unchanged triangles samples may move to.
   bool check_shapes(const std::vector<Candidate>& changed, double old_min_quality);
+  // The same, with the old triangles' minimum quality computed only if a new triangle falls
+  // below min_quality_ (the floor is the smaller of the two): most candidates leave on the
+  // normal cone first, or keep every triangle above min_quality_.
+  bool check_shapes(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& old_triangles);
+  template <class OldMinimum>
+  bool check_shapes_with(const std::vector<Candidate>& changed, OldMinimum&& old_minimum);
   bool normal_cone_holds(VertexId v, const Vector3& unit_normal) const;
   // `moved` is the vertex the change moves or makes (none for a flip): only new edges are
   // sampled besides the interiors (new_edges_to_sample).
@@ -581,8 +587,8 @@ Candidate Simplifier::make_candidate(TriangleId t, VertexId moved, const Vector3
   return candidate;
 }
 
-bool Simplifier::check_shapes(const std::vector<Candidate>& changed, double old_min_quality) {
-  const double floor = std::min(min_quality_, old_min_quality);
+template <class OldMinimum>
+bool Simplifier::check_shapes_with(const std::vector<Candidate>& changed, OldMinimum&& old_minimum) {
   for (const Candidate& k : changed) {
     const Vector3 normal = cross(k.points[1] - k.points[0], k.points[2] - k.points[0]);
     const double length = norm(normal);
@@ -597,12 +603,33 @@ bool Simplifier::check_shapes(const std::vector<Candidate>& changed, double old_
         return false;
       }
     }
-    if (triangle_quality(k.points[0], k.points[1], k.points[2]) < floor) {
+    // Below the floor, min(min_quality_, the old minimum): the old minimum only when needed.
+    const double quality = triangle_quality(k.points[0], k.points[1], k.points[2]);
+    if (quality < min_quality_ && quality < old_minimum()) {
       refuse(SimplifyRefusal::kQuality);
       return false;
     }
   }
   return true;
+}
+
+bool Simplifier::check_shapes(const std::vector<Candidate>& changed, double old_min_quality) {
+  return check_shapes_with(changed, [&] { return old_min_quality; });
+}
+
+bool Simplifier::check_shapes(const std::vector<Candidate>& changed, const std::vector<std::uint32_t>& old_triangles) {
+  double old_min_quality = -1.0;  // not computed yet
+  return check_shapes_with(changed, [&] {
+    if (old_min_quality < 0.0) {
+      old_min_quality = 1.0;
+      for (std::uint32_t t : old_triangles) {
+        const auto v = mesh_.triangle(TriangleId(t));
+        old_min_quality = std::min(old_min_quality, triangle_quality(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
+                                                                     mesh_.position(VertexId(v[2]))));
+      }
+    }
+    return old_min_quality;
+  });
 }
 
 bool Simplifier::normal_cone_holds(VertexId v, const Vector3& unit_normal) const {
@@ -698,6 +725,13 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
       if (changed[i].triangle == t) own = i;
     }
     for (std::uint32_t s = triangle_first_sample_[t], previous = kNone; s != kNone; previous = s, s = sample_next_[s]) {
+      // The next samples' positions are asked for while this one is tested: between two sorts the
+      // lists jump about the array, and the first read of a sample's position was most of this
+      // loop's time (perf annotate).
+      if (const std::uint32_t next = sample_next_[s]; next != kNone) {
+        __builtin_prefetch(&sample_position_[next]);
+        if (const std::uint32_t after = sample_next_[next]; after != kNone) __builtin_prefetch(&sample_position_[after]);
+      }
       const std::uint32_t target = covering_triangle(sample_position_[s], own, changed, neighbours);
       if (target == kNone) {
         // Most attempts are refused here, by a few samples far from the new triangles, and the
@@ -751,16 +785,12 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   const TriangleId t1 = o.valid() ? M::triangle_of(o) : TriangleId::invalid();
   gather_ball(a, ball_);
   changed_.clear();
-  double old_min_quality = 1.0;
   for (std::uint32_t t : ball_) {
-    const auto v = mesh_.triangle(TriangleId(t));
-    old_min_quality = std::min(old_min_quality, triangle_quality(mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])),
-                                                                 mesh_.position(VertexId(v[2]))));
     if (TriangleId(t) == t0 || TriangleId(t) == t1) continue;
     changed_.push_back(make_candidate(TriangleId(t), b, mesh_.position(b), a));
   }
   // Cheapest checks first: shapes, then the input samples, then the sampled new triangles.
-  if (!check_shapes(changed_, old_min_quality)) return false;
+  if (!check_shapes(changed_, ball_)) return false;
   // Topology after the shapes: the normal cone refuses most candidates, and more cheaply.
   if (check_collapse(mesh_, c) != TopologyRefusal::kNone) {
     refuse(SimplifyRefusal::kTopology);

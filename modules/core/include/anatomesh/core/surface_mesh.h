@@ -82,6 +82,10 @@ class SurfaceMesh {
     const std::uint32_t* v = &corner_vertex_[3 * t.index()];
     return {v[0], v[1], v[2]};
   }
+  // Hints for a loop that will read many scattered triangles: it asks for their memory first
+  // (a cache miss each otherwise, taken one after another).
+  void prefetch_triangle(TriangleId t) const { __builtin_prefetch(&corner_vertex_[3 * t.index()]); }
+  void prefetch_position(VertexId v) const { __builtin_prefetch(&positions_[v.index()]); }
   // One corner at v; for a boundary vertex, the corner whose triangle is the first of the fan
   // walked by for_each_corner_around (its edge vertex(prev(c))-vertex(c) is on the boundary).
   Corner vertex_corner(VertexId v) const { return vertex_corner_[v.index()]; }

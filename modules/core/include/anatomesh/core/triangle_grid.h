@@ -63,24 +63,39 @@ class TriangleGrid {
   // Each cell's entries carry their boxes, so that the many that miss cost no read elsewhere; a
   // triangle in several cells is reported only in the cell that holds the low corner of its
   // box's intersection with the query (max of the two low cells, axis by axis), exactly one.
+  //
+  // The cells' slots, then their entry arrays, are requested from memory all at once before any is
+  // read: a query's time went to the cache misses on them, taken one after another (perf
+  // annotate of the simplifier's guard on the frog liver: 26% of its samples on the first read of
+  // a cell's entries, 14% on the slot). A query over more than 64 cells takes them in turn.
   template <class Function>
   void for_each_near(const Vector3& low, const Vector3& high, Function&& f) {
     const Range range = cells_of(low, high);
+    const std::int64_t cell_count = (static_cast<std::int64_t>(range.high[0]) - range.low[0] + 1) *
+                                    (static_cast<std::int64_t>(range.high[1]) - range.low[1] + 1) *
+                                    (static_cast<std::int64_t>(range.high[2]) - range.low[2] + 1);
+    if (cell_count <= kFetchAhead && !cells_.empty()) {
+      std::array<std::uint64_t, kFetchAhead> keys;
+      std::array<std::array<std::int32_t, 3>, kFetchAhead> indices;
+      std::array<const std::vector<Entry>*, kFetchAhead> lists;
+      int count = 0;
+      for_each_cell(range, [&](std::uint64_t key, std::int32_t i, std::int32_t j, std::int32_t k) {
+        __builtin_prefetch(&cells_[slot_of(key)]);
+        indices[count] = {i, j, k};
+        keys[count++] = key;
+      });
+      for (int c = 0; c < count; ++c) {
+        lists[c] = find_cell(keys[c]);
+        if (lists[c] != nullptr && !lists[c]->empty()) __builtin_prefetch(lists[c]->data());
+      }
+      for (int c = 0; c < count; ++c) {
+        if (lists[c] != nullptr) visit_cell(*lists[c], range, indices[c][0], indices[c][1], indices[c][2], low, high, f);
+      }
+      return;
+    }
     for_each_cell(range, [&](std::uint64_t key, std::int32_t i, std::int32_t j, std::int32_t k) {
       const std::vector<Entry>* found = find_cell(key);
-      if (found == nullptr) return;
-      for (const Entry& entry : *found) {
-        if (!entry.box.meets(low, high)) continue;
-        if (std::max(entry.low_cell[0], range.low[0]) != i || std::max(entry.low_cell[1], range.low[1]) != j ||
-            std::max(entry.low_cell[2], range.low[2]) != k) {
-          continue;
-        }
-        if constexpr (std::is_invocable_v<Function, std::uint32_t, const Box&>) {
-          f(entry.triangle, entry.box);
-        } else {
-          f(entry.triangle);
-        }
-      }
+      if (found != nullptr) visit_cell(*found, range, i, j, k, low, high, f);
     });
   }
 
@@ -97,6 +112,7 @@ class TriangleGrid {
   };
 
  private:
+  static constexpr std::int64_t kFetchAhead = 64;
   struct Range {
     std::array<std::int32_t, 3> low{}, high{};
     bool present = false;
@@ -106,6 +122,23 @@ class TriangleGrid {
     std::array<std::int32_t, 3> low_cell;
     Box box;
   };
+
+  template <class Function>
+  static void visit_cell(const std::vector<Entry>& entries, const Range& range, std::int32_t i, std::int32_t j, std::int32_t k,
+                         const Vector3& low, const Vector3& high, Function& f) {
+    for (const Entry& entry : entries) {
+      if (!entry.box.meets(low, high)) continue;
+      if (std::max(entry.low_cell[0], range.low[0]) != i || std::max(entry.low_cell[1], range.low[1]) != j ||
+          std::max(entry.low_cell[2], range.low[2]) != k) {
+        continue;
+      }
+      if constexpr (std::is_invocable_v<Function, std::uint32_t, const Box&>) {
+        f(entry.triangle, entry.box);
+      } else {
+        f(entry.triangle);
+      }
+    }
+  }
 
   static Box outward_box(const Vector3& low, const Vector3& high) {
     Box box;
@@ -233,6 +266,28 @@ bool crosses_nearby(const std::vector<Candidate>& changed, TriangleGrid& grid, c
       fan_high = component_max(fan_high, highs[index]);
     }
     bool crossing = false;
+    // The triangles found are read from the mesh in batches: their vertices, then their
+    // positions, are asked for ahead of the tests (those reads were a tenth of the guard's time,
+    // cache misses taken one after another).
+    constexpr std::size_t kBatch = 32;
+    std::array<std::uint32_t, kBatch> batch, batch_meets;
+    std::array<TriangleVertices, kBatch> batch_vertices;
+    std::size_t batch_size = 0;
+    const auto test_batch = [&] {
+      for (std::size_t b = 0; b < batch_size; ++b) {
+        batch_vertices[b] = mesh.triangle(TriangleId(batch[b]));
+        for (std::uint32_t w : batch_vertices[b]) mesh.prefetch_position(VertexId(w));
+      }
+      for (std::size_t b = 0; b < batch_size && !crossing; ++b) {
+        const auto& v = batch_vertices[b];
+        const Vector3 points[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
+        for (std::size_t index = 0; index < count && !crossing; ++index) {
+          const Candidate& k = changed[first + index];
+          if (batch_meets[b] & (1u << index)) crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
+        }
+      }
+      batch_size = 0;
+    };
     grid.for_each_near(fan_low, fan_high, [&](std::uint32_t u, const TriangleGrid::Box& box) {
       if (crossing) return;
       // Most triangles of the fan's box meet no changed triangle's box: those cost no read of the mesh.
@@ -241,13 +296,12 @@ bool crosses_nearby(const std::vector<Candidate>& changed, TriangleGrid& grid, c
         if (box.meets(lows[index], highs[index])) meets |= 1u << index;
       }
       if (meets == 0 || std::find(excluded.begin(), excluded.end(), u) != excluded.end()) return;
-      const auto v = mesh.triangle(TriangleId(u));
-      const Vector3 points[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
-      for (std::size_t index = 0; index < count && !crossing; ++index) {
-        const Candidate& k = changed[first + index];
-        if (meets & (1u << index)) crossing = overlap_beyond_contact(k.points, k.vertices, points, v.data());
-      }
+      mesh.prefetch_triangle(TriangleId(u));
+      batch[batch_size] = u;
+      batch_meets[batch_size++] = meets;
+      if (batch_size == kBatch) test_batch();
     });
+    test_batch();
     if (crossing) return true;
   }
   return false;
