@@ -14,6 +14,7 @@
 #include "anatomesh/simplification/simplify.h"
 
 #include <algorithm>
+#include <new>
 #include <optional>
 #include <cmath>
 #include <vector>
@@ -240,48 +241,73 @@ class Simplifier {
     }
   };
   // A four-ary min-heap: the queue holds up to a few million entries and a pop walks it from
-  // root to leaf; with four children per node the walk is half as deep, and a node's children
-  // share one cache line (std::priority_queue's pops were a tenth of the run).
+  // root to leaf; with four children per node the walk is half as deep (std::priority_queue's
+  // pops were a tenth of the run).
+  //
+  // The entries start three slots into a block aligned to 64 bytes, so that the four children of
+  // a node (slots 4h+1 to 4h+4 of the heap, 4h+4 to 4h+7 of the block) fill one cache line instead
+  // of straddling two; and while a node's children are compared, their own children are asked
+  // for. The pops' time was in cache misses on the children (perf annotate of the collapse pass).
   class EdgeQueue {
    public:
-    bool empty() const { return entries_.empty(); }
-    void clear() { entries_.clear(); }
+    EdgeQueue() : entries_(kOffset) {}
+    bool empty() const { return entries_.size() == kOffset; }
+    void clear() { entries_.resize(kOffset); }
     void push(const QueueEntry& entry) {
-      std::size_t slot = entries_.size();
+      std::size_t slot = entries_.size() - kOffset;
       entries_.push_back(entry);
       while (slot > 0) {
         const std::size_t parent = (slot - 1) / 4;
-        if (!entry.before(entries_[parent])) break;
-        entries_[slot] = entries_[parent];
+        if (!entry.before(at(parent))) break;
+        at(slot) = at(parent);
         slot = parent;
       }
-      entries_[slot] = entry;
+      at(slot) = entry;
     }
     QueueEntry pop() {
-      const QueueEntry top = entries_.front();
+      const QueueEntry top = at(0);
       const QueueEntry last = entries_.back();
       entries_.pop_back();
-      const std::size_t size = entries_.size();
+      const std::size_t size = entries_.size() - kOffset;
       if (size == 0) return top;
       std::size_t slot = 0;
       for (;;) {
         const std::size_t first_child = 4 * slot + 1;
         if (first_child >= size) break;
-        std::size_t best = first_child;
         const std::size_t end = std::min(first_child + 4, size);
-        for (std::size_t child = first_child + 1; child < end; ++child) {
-          if (entries_[child].before(entries_[best])) best = child;
+        for (std::size_t child = first_child; child < end; ++child) {
+          if (4 * child + 1 < size) __builtin_prefetch(&at(4 * child + 1));
         }
-        if (!entries_[best].before(last)) break;
-        entries_[slot] = entries_[best];
+        std::size_t best = first_child;
+        for (std::size_t child = first_child + 1; child < end; ++child) {
+          if (at(child).before(at(best))) best = child;
+        }
+        if (!at(best).before(last)) break;
+        at(slot) = at(best);
         slot = best;
       }
-      entries_[slot] = last;
+      at(slot) = last;
       return top;
     }
 
    private:
-    std::vector<QueueEntry> entries_;
+    static constexpr std::size_t kOffset = 3;
+    QueueEntry& at(std::size_t slot) { return entries_[slot + kOffset]; }
+    // Blocks aligned to a cache line.
+    template <class T>
+    struct CacheLineAllocator {
+      using value_type = T;
+      CacheLineAllocator() = default;
+      template <class U>
+      CacheLineAllocator(const CacheLineAllocator<U>&) {}
+      T* allocate(std::size_t count) { return static_cast<T*>(::operator new(count * sizeof(T), std::align_val_t(64))); }
+      void deallocate(T* pointer, std::size_t) { ::operator delete(pointer, std::align_val_t(64)); }
+      template <class U>
+      bool operator==(const CacheLineAllocator<U>&) const {
+        return true;
+      }
+    };
+    std::vector<QueueEntry, CacheLineAllocator<QueueEntry>> entries_;
   };
   void push_edge(Corner edge);
   EdgeQueue queue_;
