@@ -59,6 +59,11 @@ struct Reference {
   std::vector<Vector3> vertex_normals;                   // area-weighted
   // Triangles around each vertex (compressed rows): a feature vertex has one normal per side.
   std::vector<std::uint32_t> vertex_triangle_start, vertex_triangles;
+  // The same rows' unit normals, filled for the vertices on feature lines at setup (empty rows
+  // elsewhere): the normal cone reads them for every candidate triangle at such a vertex, and
+  // through vertex_triangles each was a cache miss (perf annotate of the cone on the liver).
+  std::vector<std::uint32_t> feature_normal_start;
+  std::vector<Vector3> feature_normals;
 
   // Triangles prepared for distance queries, contiguous: the walks read them in the innermost loop.
   LargeArray<PreparedTriangle> prepared;
@@ -428,6 +433,20 @@ void Simplifier::build_reference() {
       for (std::uint32_t v : reference_.triangles[t]) reference_.vertex_triangles[fill[v]++] = t;
     }
   }
+  reference_.feature_normal_start.assign(vertex_count + 1, 0);
+  const auto on_feature = [&](std::uint32_t v) { return (mesh_.vertex_tags(VertexId(v)) & (kVertexRidge | kVertexCorner)) != 0; };
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    const std::uint32_t row = on_feature(v) ? reference_.vertex_triangle_start[v + 1] - reference_.vertex_triangle_start[v] : 0;
+    reference_.feature_normal_start[v + 1] = reference_.feature_normal_start[v] + row;
+  }
+  reference_.feature_normals.resize(reference_.feature_normal_start[vertex_count]);
+  for (std::uint32_t v = 0; v < vertex_count; ++v) {
+    if (!on_feature(v)) continue;
+    std::uint32_t out = reference_.feature_normal_start[v];
+    for (std::uint32_t i = reference_.vertex_triangle_start[v]; i < reference_.vertex_triangle_start[v + 1]; ++i) {
+      reference_.feature_normals[out++] = reference_.unit_normals[reference_.vertex_triangles[i]];
+    }
+  }
   vertex_hint_.resize(vertex_count);
   for (std::uint32_t v = 0; v < vertex_count; ++v) vertex_hint_[v] = M::triangle_of(mesh_.vertex_corner(VertexId(v))).index();
   vertex_normal_ = reference_.vertex_normals;
@@ -663,6 +682,14 @@ bool Simplifier::normal_cone_holds(VertexId v, const Vector3& unit_normal) const
   // within θ of one of the input triangles at that vertex. Feature vertices never move, so they
   // are still input vertices.
   if (mesh_.vertex_tags(v) & (kVertexRidge | kVertexCorner)) {
+    const std::uint32_t first = reference_.feature_normal_start[v.index()], end = reference_.feature_normal_start[v.index() + 1];
+    if (first < end) {
+      for (std::uint32_t i = first; i < end; ++i) {
+        if (dot(unit_normal, reference_.feature_normals[i]) >= cos_cone_) return true;
+      }
+      return false;
+    }
+    // A vertex that became a feature vertex after the setup (a merge of ridge lines).
     for (std::uint32_t i = reference_.vertex_triangle_start[v.index()]; i < reference_.vertex_triangle_start[v.index() + 1]; ++i) {
       if (dot(unit_normal, reference_.triangle_normal(reference_.vertex_triangles[i])) >= cos_cone_) return true;
     }
