@@ -1,5 +1,5 @@
-// The large-array allocator: small blocks as usual, large ones aligned to 2 MB (so that the
-// kernel can back them with huge pages), and both usable as ordinary vectors through growth.
+// The large-array allocator: small blocks aligned to a cache line, large ones to 2 MB (so that
+// the kernel can back them with huge pages), and both usable as ordinary vectors through growth.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -19,8 +19,9 @@ TEST(LargeBuffer, LargeBlocksAreAlignedToHugePagesAndKeepTheirContentsThroughGro
   std::uint64_t sum = std::accumulate(values.begin(), values.end(), std::uint64_t{0});
   EXPECT_EQ(sum, std::uint64_t{3'000'000} * 2'999'999 / 2);
   values.resize(10);
-  values.shrink_to_fit();  // back to a small block
+  values.shrink_to_fit();  // back to a small block, on a cache line
   EXPECT_EQ(values[9], 9u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(values.data()) % 64, 0u);
   std::vector<double, LargeBufferAllocator<double>> copy(values.begin(), values.end());
   EXPECT_EQ(copy.back(), 9.0);
 }

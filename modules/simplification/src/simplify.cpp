@@ -14,7 +14,6 @@
 #include "anatomesh/simplification/simplify.h"
 
 #include <algorithm>
-#include <new>
 #include <optional>
 #include <cmath>
 #include <vector>
@@ -298,21 +297,7 @@ class Simplifier {
    private:
     static constexpr std::size_t kOffset = 3;
     QueueEntry& at(std::size_t slot) { return entries_[slot + kOffset]; }
-    // Blocks aligned to a cache line.
-    template <class T>
-    struct CacheLineAllocator {
-      using value_type = T;
-      CacheLineAllocator() = default;
-      template <class U>
-      CacheLineAllocator(const CacheLineAllocator<U>&) {}
-      T* allocate(std::size_t count) { return static_cast<T*>(::operator new(count * sizeof(T), std::align_val_t(64))); }
-      void deallocate(T* pointer, std::size_t) { ::operator delete(pointer, std::align_val_t(64)); }
-      template <class U>
-      bool operator==(const CacheLineAllocator<U>&) const {
-        return true;
-      }
-    };
-    std::vector<QueueEntry, CacheLineAllocator<QueueEntry>> entries_;
+    LargeArray<QueueEntry> entries_;  // blocks on cache lines (large_buffer.h)
   };
   void push_edge(Corner edge);
   EdgeQueue queue_;

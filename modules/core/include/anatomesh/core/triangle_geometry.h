@@ -275,6 +275,7 @@ inline bool clearly_apart_at_contact(const Vector3* first, int first_mask, const
   const Vector3 edge_one = first[(first_shared + 1) % 3] - origin, edge_two = first[(first_shared + 2) % 3] - origin;
   const Vector3 normal = cross(edge_one, edge_two);
   const double normal_squared = squared_norm(normal);
+  if (!(normal_squared > 0.0)) return false;  // a flat first triangle has no plane to decide by
   double size_squared = std::max(squared_norm(edge_one), squared_norm(edge_two));
   double low = 0.0, high = 0.0;
   int count = 0;
@@ -288,7 +289,6 @@ inline bool clearly_apart_at_contact(const Vector3* first, int first_mask, const
     ++count;
   }
   const double tolerance_squared = 1e-16 * normal_squared * size_squared;
-  if (!(normal_squared > 0.0)) return false;
   return (low > 0.0 && low * low > tolerance_squared) || (high < 0.0 && high * high > tolerance_squared);
 }
 
