@@ -427,9 +427,9 @@ class Remesher {
     }
     return false;
   }
-  // Where a smooth vertex folds onto the feature line between line vertices a and b: the point at
-  // `fraction` of the line's path (kept off the ends), pulled into the flat envelope. False where
-  // either end has no place on the curves.
+  // The point at `fraction` of the feature line's path between line vertices a and b (kept off the
+  // ends: clamped to [0.1, 0.9]), pulled into the flat envelope: where a smooth vertex folds onto
+  // the line, or a line vertex moves along it. False where either end has no place on the curves.
   bool point_on_line(VertexId a, VertexId b, double fraction, CurveLocation& location, Vector3& position) {
     const CurveLocation &at_a = curve_[a.index()], &at_b = curve_[b.index()];
     if ((!at_a.edge.valid() && !at_a.vertex.valid()) || (!at_b.edge.valid() && !at_b.vertex.valid())) return false;
@@ -1297,15 +1297,11 @@ bool Remesher<Kind>::try_relocate_on_line(VertexId v, double fraction) {
   });
   if (count != 2) return false;
   CurveLocation target;
-  const CurveLocation& first = curve_[ends[0].index()];
-  const CurveLocation& second = curve_[ends[1].index()];
-  if ((!first.edge.valid() && !first.vertex.valid()) || (!second.edge.valid() && !second.vertex.valid())) return false;
-  if (!curves_.point_along(first, second, fraction, target)) return false;
-  const Vector3 moved_to = within_flat_envelope(position_at(target), curves_.triangle_near(target));
+  Vector3 moved_to;
+  if (!point_on_line(ends[0], ends[1], fraction, target, moved_to)) return false;
   const Vector3 p = mesh_.position(v);
   if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
-  double old_min_quality = 1.0;
-  for (std::uint32_t t : ball_) old_min_quality = std::min(old_min_quality, quality_of(TriangleId(t)));
+  const double old_min_quality = worst_quality_of(ball_);
   const double cone = cone_of(ball_);
   // A line vertex has no single normal (zero: the cone is taken at its smooth neighbours).
   if (!try_move(v, moved_to, metric_at(target), Vector3{}, curves_.triangle_near(target).index(), old_min_quality, cone)) return false;
