@@ -416,6 +416,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                                {"cap_folds", report.cap_fold_count},
                                {"double_cap_folds", report.double_cap_fold_count},
                                {"middle_collapses", report.middle_collapse_count},
+                               {"chord_splits", report.chord_split_count},
                                {"refusals", refusals},
                                {"features", to_json(report.features)},
                                {"input_in_metric", to_json(report.input_unit_mesh)},

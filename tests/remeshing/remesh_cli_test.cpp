@@ -128,7 +128,7 @@ TEST(RemeshStage, PipelineChainsGeometricComputationalAndVolumeMeshes) {
 // Measured (seventh session) isotropic: 96.6% unit edges, mean quality 0.930, min 0.089;
 // anisotropic: 96.2%, 0.914, min 0.144 (the anisotropic distance measured 1.03 ε before the
 // remesher checked the input's samples at 0.85 ε instead of 0.9 ε). The minimum quality (0.02-0.14
-// over the sessions, in the deep sulcal creases) is not asserted.
+// over the sessions, in the deep sulcal creases) is asserted isotropic only, below issue 5's 0.3.
 class RealBrain : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
@@ -145,9 +145,13 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   expect_remesh_promises_kept(stage);
   EXPECT_EQ(stage["remeshing"]["anisotropic"].get<bool>(), anisotropic);
   // The sulcal creases are where two caps lean on one ridge edge from both sides (measured
-  // isotropic, twelfth session: one such pair folded onto the ridge, min quality 0.138).
+  // isotropic, twelfth session: one such pair folded onto the ridge, min quality 0.138), and where
+  // the surface folds across a smooth edge so that only a cut at its chord's point stays in the
+  // envelope (fourteenth session: 11 such splits, min quality 0.138 -> 0.229; anisotropic 7).
   if (!anisotropic) {
     EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
+    EXPECT_GT(stage["remeshing"]["chord_splits"].get<std::size_t>(), 0u);
+    EXPECT_GE(stage["checks"]["quality"]["min_quality"].get<double>(), 0.2);
   }
   const auto& unit = stage["remeshing"]["output_in_metric"];
   EXPECT_GE(unit["fraction_unit_edges"].get<double>(), anisotropic ? 0.94 : 0.95);

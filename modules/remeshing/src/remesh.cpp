@@ -202,7 +202,7 @@ class Remesher {
   }
 
   std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0, double_caps_folded = 0,
-              middle_collapses = 0;
+              middle_collapses = 0, chord_splits = 0;
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
@@ -690,11 +690,16 @@ class Remesher {
     attempted_.resize(slots, 0);
   }
 
+  // Where a split of a smooth edge puts its new point.
+  enum class SplitPlace {
+    kOnSupport,  // the support's point nearest the chord's point: the new vertex follows the surface
+    kOnChord,    // the chord's point itself: no point of the surface moves (the repair's last resort)
+  };
   // The new point at `fraction` of the edge from vertex(next(c)) to vertex(prev(c)) (along the
-  // line's curve on a feature line, else the support's point nearest that point of the chord).
-  bool try_split(Corner c, double quality_floor = kSplitQualityFloor, double fraction = 0.5);
+  // line's curve on a feature line, else placed as `place` says).
+  bool try_split(Corner c, double quality_floor = kSplitQualityFloor, double fraction = 0.5, SplitPlace place = SplitPlace::kOnSupport);
   // Repair pass: the edge of t cut where the pieces are predicted best, when that is not its middle.
-  bool try_split_off_centre(TriangleId t);
+  bool try_split_off_centre(TriangleId t, SplitPlace place = SplitPlace::kOnSupport);
   // merge_ridge_lines: the sliver rule of collapse_merges_ridge_lines instead of the feature rule.
   bool try_collapse(Corner c, bool merge_ridge_lines = false);
   // A cap whose long edge is a ridge between two line vertices, its obtuse smooth vertex nearly on
@@ -769,7 +774,7 @@ class Remesher {
 };
 
 template <class Kind>
-bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction) {
+bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction, SplitPlace place) {
   operation_ = 0;
   const VertexId a = mesh_.vertex(M::next(c)), b = mesh_.vertex(M::prev(c)), x0 = mesh_.vertex(c);
   const Corner o = mesh_.opposite(c);
@@ -800,7 +805,7 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction) 
     const ClosestPoint closest = has_normal(a.index())   ? support_.closest_point(on_chord, TriangleId(hint_[a.index()]))
                                  : has_normal(b.index()) ? support_.closest_point(on_chord, TriangleId(hint_[b.index()]))
                                                          : support_.closest_point(on_chord);
-    position = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
+    position = place == SplitPlace::kOnChord ? on_chord : within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
     pending_metric_ = metric_at(closest.on_support);
     pending_hint_ = closest.on_support.triangle.index();
     pending_normal_ = closest.on_support.normal;
@@ -845,11 +850,12 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction) 
   commit_samples(old_triangles_, changed_, others_);
   update_grid(old_triangles_, changed_);
   ++splits;
+  if (!on_line && place == SplitPlace::kOnChord) ++chord_splits;
   return true;
 }
 
 template <class Kind>
-bool Remesher<Kind>::try_split_off_centre(TriangleId t) {
+bool Remesher<Kind>::try_split_off_centre(TriangleId t, SplitPlace place) {
   // Where two ridges leave a corner at a narrow angle, the triangle between them has its corner's
   // angle fixed by the lines, and its best shape is the isosceles one: cut the longer ridge at the
   // shorter one's length from the corner. Likewise a cap is cut at its apex's foot. Each edge of t
@@ -891,7 +897,8 @@ bool Remesher<Kind>::try_split_off_centre(TriangleId t) {
   }
   std::sort(cuts.begin(), cuts.begin() + count, [](const Cut& x, const Cut& y) { return x.predicted > y.predicted; });
   for (int k = 0; k < std::min(count, 3); ++k) {
-    if (try_split(M::corner(t, cuts[k].edge), current, cuts[k].fraction)) return true;
+    if (place == SplitPlace::kOnChord && (mesh_.edge_tags(M::corner(t, cuts[k].edge)) & kFeatureEdgeTags)) continue;
+    if (try_split(M::corner(t, cuts[k].edge), current, cuts[k].fraction, place)) return true;
   }
   return false;
 }
@@ -1453,8 +1460,8 @@ std::size_t Remesher<Kind>::repair_pass() {
     // Insertion: split the longest edge (on a feature line, at the line's curve) when no new
     // triangle is worse than the ones it cuts — the way out where corners and ridges leave nothing
     // to collapse.
+    int longest = 0;
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) {
-      int longest = 0;
       double longest_length = 0.0;
       for (int i = 0; i < 3; ++i) {
         const Corner c = M::corner(TriangleId(t), i);
@@ -1469,6 +1476,18 @@ std::size_t Remesher<Kind>::repair_pass() {
       repaired = try_split(M::corner(TriangleId(t), longest), quality_of(TriangleId(t)));
     }
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t));
+    // Last, a smooth longest edge cut at its chord's middle. Where the surface folds across the
+    // edge, the support's point pulls the new triangles out of the envelope; the chord's point
+    // leaves every point of the surface where it is, so only the shapes can refuse it, and the new
+    // smooth vertex gives the next round a vertex to move, a flip or a collapse. Measured over
+    // the 28 rows (bench/remesh_table at 20°, corner proximity): triangles below 0.3 28 → 23; the
+    // liver at 0.1% 0.280 → 0.311 (anisotropic 0.235 → 0.304), the brain at 0.1% 0.146 → 0.229
+    // (anisotropic 0.128 → 0.192); no other row changed.
+    const Corner longest_corner = M::corner(TriangleId(t), longest);
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t)) && !(mesh_.edge_tags(longest_corner) & kFeatureEdgeTags)) {
+      repaired = try_split(longest_corner, quality_of(TriangleId(t)), 0.5, SplitPlace::kOnChord);
+    }
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t), SplitPlace::kOnChord);
     if (repaired) ++done;
   }
   return done;
@@ -1557,6 +1576,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   report.cap_fold_count = remesher.caps_folded;
   report.double_cap_fold_count = remesher.double_caps_folded;
   report.middle_collapse_count = remesher.middle_collapses;
+  report.chord_split_count = remesher.chord_splits;
   report.flip_count = remesher.flips;
   report.relocation_count = remesher.relocations;
   report.refusal_counts = remesher.refusals;
