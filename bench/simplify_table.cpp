@@ -4,14 +4,17 @@
 // surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does).
 // MEASURE=0 in the environment skips the Hausdorff measurement (for profiling the simplifier);
 // SAVE=DIR writes each result to DIR/<argument index>.ply; DIAGNOSE=1 prints crossing and sliver
-// triangles; VERBOSE=1 prints the simplifier's log (its per-pass times among it).
+// triangles; VERBOSE=1 prints the simplifier's log (its per-pass times among it); WORST=1 says where
+// the result side's measured distance peaks (on an edge or inside a triangle).
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 
 #include "bench_input.h"
+#include "anatomesh/core/triangle_geometry.h"
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/image_io/image_io.h"
 #include "anatomesh/mesh_io/surface_io.h"
@@ -53,6 +56,29 @@ int main(int argc, char** argv) {
       const TriangleQualityReport quality = measure_triangle_quality(mesh);
       const SelfIntersectionReport crossing_report = measure ? find_self_intersections(mesh, 20) : SelfIntersectionReport{};
       const std::size_t crossings = crossing_report.intersecting_pair_count;
+      if (std::getenv("WORST") && measure) {
+        // Where the result's side peaks: the result triangle nearest the worst point found by the
+        // dense measurement, and the point's barycentric weights in it (a zero: on an edge).
+        const Vector3 worst = measured.from_first_worst_point;
+        double nearest = std::numeric_limits<double>::infinity();
+        std::uint32_t nearest_triangle = 0;
+        for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+          if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+          const auto v = mesh.triangle(TriangleId(t));
+          const double d = squared_distance_to_triangle(worst, mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2])));
+          if (d < nearest) {
+            nearest = d;
+            nearest_triangle = t;
+          }
+        }
+        const auto v = mesh.triangle(TriangleId(nearest_triangle));
+        const Vector3 a = mesh.position(VertexId(v[0])), b = mesh.position(VertexId(v[1])), c = mesh.position(VertexId(v[2]));
+        const double twice_area = norm(cross(b - a, c - a));
+        std::fprintf(stderr, "%s: result side's worst point %.3f eps, in triangle %u at weights %.3f %.3f %.3f, edges %.3g %.3g %.3g mm, vertex tags %d %d %d\n",
+                     argv[i], measured.from_first_max_mm / report.hausdorff_mm, nearest_triangle, norm(cross(c - b, worst - b)) / twice_area,
+                     norm(cross(a - c, worst - c)) / twice_area, norm(cross(b - a, worst - a)) / twice_area, distance(b, c), distance(c, a), distance(a, b),
+                     mesh.vertex_tags(VertexId(v[0])), mesh.vertex_tags(VertexId(v[1])), mesh.vertex_tags(VertexId(v[2])));
+      }
       if (std::getenv("DIAGNOSE")) {
         std::size_t bad = 0, bad_on_features = 0;
         for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {

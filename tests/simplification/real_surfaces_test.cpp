@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/image_io/image_io.h"
@@ -78,6 +79,25 @@ TEST(RealGeometricMesh, RepairKeepsTheQualityFloorUnderATightNormalCone) {
   EXPECT_LE(measured.max_mm, 1.02 * report.hausdorff_mm);
   EXPECT_EQ(find_self_intersections(mesh, 1).intersecting_pair_count, 0u);
   EXPECT_EQ(mesh.validate(), "");
+}
+
+// The result-to-input check samples each new edge at its own step of at most the working ε: the
+// distance from the result to the input peaks on the result's edges, and on the grid of at most 8
+// divisions a long edge was sampled up to 2.5 ε apart. Measured with that grid: the foot bones at
+// 0.5% 0.996 ε, the hip at 0.1% 0.967 ε; with the edges at their own step 0.870 ε and 0.891 ε.
+// Held to 0.92 ε: the checks work to 0.85 ε, and what the samples miss stays small.
+TEST(RealGeometricMesh, LongEdgesAreSampledAtTheirOwnStep) {
+  for (const auto& [name, relative] : {std::pair<std::string, double>{"vtkdata_footbones.ply", 0.005}, {"jigsaw_hip.stl", 0.001}}) {
+    const auto path = testing::shared_data("surfaces/" + name);
+    if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/" << name << " is absent";
+    SurfaceMesh mesh = read_surface(path);
+    mesh.compact();
+    const SurfaceMesh input = mesh;
+    const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative});
+    const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
+    EXPECT_LE(measured.from_first_max_mm, 0.92 * report.hausdorff_mm) << name;
+    EXPECT_LE(measured.max_mm, 0.92 * report.hausdorff_mm) << name;
+  }
 }
 
 // A marching-cubes organ (the frog's liver, label 10, largest component, smoothed with the

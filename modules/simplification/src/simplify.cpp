@@ -42,6 +42,9 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 // and the brain template: at 100% it reached 1.13 ε on the hip bone, at 90% 1.04 ε on the
 // brain, at 85% at most 0.94 ε (docs/benchmarks.md).
 constexpr double kWorkingFraction = 0.85;
+// The most points a new edge is cut into by the result-to-input check (an edge longer than 64
+// working ε is sampled more sparsely; none of the Table I surfaces has one).
+constexpr int kMaxEdgeDivisions = 64;
 // The closing repair removes triangles below the quality floor; its flips and collapses keep
 // every check but take a normal cone of 60° (θ if wider). A sliver between ridges that a tight
 // cone made (at θ = 20° the bunny at 0.1% kept one at 0.014, Nefertiti eleven under 0.1, worst
@@ -689,27 +692,47 @@ bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed, s
     const Candidate& k = changed[index];
     const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
                                                squared_norm(k.points[0] - k.points[2])}));
-    // Grid step about ε along the longest edge, between 2 and 8 divisions; the verification's
-    // much denser sampling of the result measures what this grid misses.
+    // Inside, a grid of step about ε along the longest edge, between 2 and 8 divisions (the
+    // verification's much denser sampling of the result measures what this grid misses); the
+    // new edges below at their own step.
     const int n = std::clamp(static_cast<int>(std::ceil(longest / epsilon_)), 2, 8);
     const std::uint8_t mask = edge_masks_[index];
     std::uint32_t hint = vertex_hint_[k.vertices[0]];
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; i + j <= n; ++j) {
+    // A point of the triangle within the working ε of the input, else a refusal (a second start
+    // from the corner named, before concluding).
+    const auto within = [&](const Vector3& p, int other_corner) {
+      if (within_epsilon_of_reference(p, hint)) return true;
+      std::uint32_t other = vertex_hint_[k.vertices[other_corner]];
+      if (!within_epsilon_of_reference(p, other)) return false;
+      hint = other;
+      return true;
+    };
+    for (int i = 1; i < n; ++i) {
+      for (int j = 1; i + j < n; ++j) {
         const int l = n - i - j;
-        if (i == n || j == n || l == n) continue;  // the corners are vertices, checked when placed
-        // On an edge (one weight zero): sampled only where it is new, and once.
-        if ((i == 0 && !(mask & 1u)) || (j == 0 && !(mask & 2u)) || (l == 0 && !(mask & 4u))) continue;
         const Vector3 p = (static_cast<double>(i) * k.points[0] + static_cast<double>(j) * k.points[1] +
                            static_cast<double>(l) * k.points[2]) / static_cast<double>(n);
-        if (!within_epsilon_of_reference(p, hint)) {
-          // A second start from another corner, before concluding.
-          std::uint32_t other = vertex_hint_[k.vertices[j > i ? 1 : 2]];
-          if (!within_epsilon_of_reference(p, other)) {
-            refuse(SimplifyRefusal::kSurfaceEnvelope);
-            return false;
-          }
-          hint = other;
+        if (!within(p, j > i ? 1 : 2)) {
+          refuse(SimplifyRefusal::kSurfaceEnvelope);
+          return false;
+        }
+      }
+    }
+    // The new edges, each at its own step of at most ε, whatever the grid's. The distance from the
+    // result to the input peaks on the result's edges, its creases: on 15 of the 16 Table I rows
+    // the densely measured worst point lay on an edge. An edge longer than 8 steps, on the grid's
+    // 8 divisions, was sampled up to 2.5 ε apart, and the foot bones at 0.5% measured 0.996 ε.
+    // Sampled so, that row measures 0.870 ε and the worst row 0.952 ε (not 0.996), for at most
+    // 2% more triangles (docs/benchmarks.md, fourteenth session).
+    for (int edge = 0; edge < 3; ++edge) {
+      if (!(mask & (1u << edge))) continue;
+      const Vector3 &from = k.points[(edge + 1) % 3], &to = k.points[(edge + 2) % 3];
+      const int m = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 2, kMaxEdgeDivisions);
+      for (int step = 1; step < m; ++step) {
+        const Vector3 p = from + (static_cast<double>(step) / static_cast<double>(m)) * (to - from);
+        if (!within(p, step * 2 < m ? (edge + 1) % 3 : (edge + 2) % 3)) {
+          refuse(SimplifyRefusal::kSurfaceEnvelope);
+          return false;
         }
       }
     }
