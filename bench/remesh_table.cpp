@@ -10,6 +10,7 @@
 // feature line, c corner, j corner where three or more feature lines meet) and the edge's own
 // kind (plain, ridge, label interface, boundary). DIAGNOSE_QUALITY=1 lists the triangles below
 // 0.3: their vertex and edge tags, edge lengths in mm and in the output metric, and centres.
+// NORMAL_ANGLE=A sets the remesher's normal cone (default 45°), MIN_QUALITY=Q its quality floor (0.3).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -66,7 +67,10 @@ int main(int argc, char** argv) {
       MetricReport metric_report;
       const MetricField metric = compute_metric(mesh, metric_options, &metric_report);
       RemeshReport report;
-      const MetricField result = remesh(mesh, metric, {.hausdorff_relative = relative, .normal_angle_deg = std::getenv("NORMAL_ANGLE") ? std::atof(std::getenv("NORMAL_ANGLE")) : 45.0}, &report, bench::StderrLogger());
+      RemeshOptions remesh_options{.hausdorff_relative = relative};
+      if (const char* angle = std::getenv("NORMAL_ANGLE")) remesh_options.normal_angle_deg = std::atof(angle);
+      if (const char* floor = std::getenv("MIN_QUALITY")) remesh_options.min_quality = std::atof(floor);
+      const MetricField result = remesh(mesh, metric, remesh_options, &report, bench::StderrLogger());
       const double seconds = watch.seconds();
       const HausdorffReport distance = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
       const SelfIntersectionReport crossings = find_self_intersections(mesh, 10);
