@@ -690,13 +690,13 @@ class Remesher {
     attempted_.resize(slots, 0);
   }
 
-  // Where a split of a smooth edge puts its new point.
+  // Where a split puts its new point.
   enum class SplitPlace {
-    kOnSupport,  // the support's point nearest the chord's point: the new vertex follows the surface
+    kOnSupport,  // on a feature line, the line's curve; else the support's point nearest the chord's
     kOnChord,    // the chord's point itself: no point of the surface moves (the repair's last resort)
   };
-  // The new point at `fraction` of the edge from vertex(next(c)) to vertex(prev(c)) (along the
-  // line's curve on a feature line, else placed as `place` says).
+  // The new point at `fraction` of the edge from vertex(next(c)) to vertex(prev(c)), placed as
+  // `place` says.
   bool try_split(Corner c, double quality_floor = kSplitQualityFloor, double fraction = 0.5, SplitPlace place = SplitPlace::kOnSupport);
   // Repair pass: the edge of t cut where the pieces are predicted best, when that is not its middle.
   bool try_split_off_centre(TriangleId t, SplitPlace place = SplitPlace::kOnSupport);
@@ -795,7 +795,10 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction, 
     }
     // On the line's curve, pulled toward the flat input where the curve bulges off it (a long
     // straight-chorded ridge between two corners: the hip's split of one was refused for 0.9ε).
-    position = within_flat_envelope(position_at(location), curves_.triangle_near(location));
+    // At the chord's point instead, the line stays on the polyline the mesh had (the new vertex
+    // keeps its place on the curve, where a later move along the line may take it).
+    position = place == SplitPlace::kOnChord ? (1.0 - fraction) * mesh_.position(a) + fraction * mesh_.position(b)
+                                             : within_flat_envelope(position_at(location), curves_.triangle_near(location));
     pending_metric_ = metric_at(location);
     pending_hint_ = curves_.triangle_near(location).index();
     pending_normal_ = Vector3{};
@@ -850,7 +853,7 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction, 
   commit_samples(old_triangles_, changed_, others_);
   update_grid(old_triangles_, changed_);
   ++splits;
-  if (!on_line && place == SplitPlace::kOnChord) ++chord_splits;
+  if (place == SplitPlace::kOnChord) ++chord_splits;
   return true;
 }
 
@@ -897,7 +900,6 @@ bool Remesher<Kind>::try_split_off_centre(TriangleId t, SplitPlace place) {
   }
   std::sort(cuts.begin(), cuts.begin() + count, [](const Cut& x, const Cut& y) { return x.predicted > y.predicted; });
   for (int k = 0; k < std::min(count, 3); ++k) {
-    if (place == SplitPlace::kOnChord && (mesh_.edge_tags(M::corner(t, cuts[k].edge)) & kFeatureEdgeTags)) continue;
     if (try_split(M::corner(t, cuts[k].edge), current, cuts[k].fraction, place)) return true;
   }
   return false;
@@ -1476,15 +1478,18 @@ std::size_t Remesher<Kind>::repair_pass() {
       repaired = try_split(M::corner(TriangleId(t), longest), quality_of(TriangleId(t)));
     }
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t));
-    // Last, a smooth longest edge cut at its chord's middle. Where the surface folds across the
-    // edge, the support's point pulls the new triangles out of the envelope; the chord's point
-    // leaves every point of the surface where it is, so only the shapes can refuse it, and the new
-    // smooth vertex gives the next round a vertex to move, a flip or a collapse. Measured over
-    // the 28 rows (bench/remesh_table at 20°, corner proximity): triangles below 0.3 28 → 23; the
-    // liver at 0.1% 0.280 → 0.311 (anisotropic 0.235 → 0.304), the brain at 0.1% 0.146 → 0.229
-    // (anisotropic 0.128 → 0.192); no other row changed.
+    // Last, the same cuts at the chord's point: the longest edge at its middle, then off centre.
+    // Where the surface folds across a smooth edge, the support's point pulls the new triangles out
+    // of the envelope, and where a ridge between two corners bends, its curve's point tilts a cap's
+    // halves out of the normal cone; the chord's point leaves every point of the surface where it
+    // is, so only the shapes can refuse it, and the new vertex gives the next round a vertex to
+    // move, a flip or a collapse. Measured over the 28 rows (bench/remesh_table at 20°, corner
+    // proximity), smooth edges only: triangles below 0.3 28 → 20; the liver at 0.1% 0.280 → 0.311
+    // (anisotropic 0.235 → 0.304), the brain at 0.1% 0.146 → 0.229 (anisotropic 0.128 → 0.220). The
+    // lines too, through the default 30° geometric mesh: the brain at 0.1% 11 → 2 below 0.3 (worst
+    // 0.089 → 0.191, a cap on an 8.5 mm ridge chord), at 0.5% 9 → 8, the liver 3 → 1 and 6 → 2.
     const Corner longest_corner = M::corner(TriangleId(t), longest);
-    if (!repaired && mesh_.is_triangle_alive(TriangleId(t)) && !(mesh_.edge_tags(longest_corner) & kFeatureEdgeTags)) {
+    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) {
       repaired = try_split(longest_corner, quality_of(TriangleId(t)), 0.5, SplitPlace::kOnChord);
     }
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t), SplitPlace::kOnChord);

@@ -101,8 +101,9 @@ struct RemeshReport {
   // where neither end could take the other: a short edge in the collapse pass, an edge of a
   // triangle below the floor in the repair pass (counted in collapse_count too).
   std::size_t middle_collapse_count = 0;
-  // Repair-pass splits of a smooth edge at a point of its chord, not of the support: the last
-  // resort where the surface folds across the edge (counted in split_count too).
+  // Repair-pass splits of an edge at a point of its chord, not of the support or the line's curve:
+  // the last resort where the surface folds across the edge or a line bends (counted in
+  // split_count too).
   std::size_t chord_split_count = 0;
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusal_counts{};
   FeatureReport features;
