@@ -149,7 +149,8 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   // the surface folds across a smooth edge so that only a cut at its chord's point stays in the
   // envelope (fourteenth session: 11 such splits, min quality 0.138 -> 0.229; then, on the
   // geometric mesh whose long edges are sampled at their own step, 5 splits and 0.089, a cap on
-  // an 8.5 mm ridge chord between two corners whose every repair the normal cone refuses).
+  // an 8.5 mm ridge chord between two corners; with the ridges also cut at their chord, 17 splits
+  // and 0.191). The worst triangle moves with the geometric mesh, so it is not asserted.
   if (!anisotropic) {
     EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
     EXPECT_GT(stage["remeshing"]["chord_splits"].get<std::size_t>(), 0u);
