@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -33,18 +34,33 @@ long euler_characteristic(const SurfaceMesh& mesh) {
   return static_cast<long>(mesh.vertex_count()) - static_cast<long>(edges) + static_cast<long>(mesh.triangle_count());
 }
 
+// A surface of ../shared/data/surfaces simplified with `options` and measured against its input;
+// empty when the file is absent.
+struct SimplifiedScan {
+  SurfaceMesh input, mesh;
+  SimplifyReport report;
+  HausdorffReport measured;
+};
+std::optional<SimplifiedScan> simplify_shared_surface(const std::string& name, const SimplifyOptions& options) {
+  const auto path = testing::shared_data("surfaces/" + name);
+  if (path.empty() || !std::filesystem::exists(path)) return std::nullopt;
+  SimplifiedScan scan;
+  scan.mesh = read_surface(path);
+  scan.mesh.compact();
+  scan.input = scan.mesh;
+  scan.report = simplify(scan.mesh, options);
+  scan.measured = measure_hausdorff(scan.mesh, scan.input, {.tolerance_mm = scan.report.hausdorff_mm});
+  return scan;
+}
+
 class RealGeometricMesh : public ::testing::TestWithParam<std::tuple<std::string, double>> {};
 
 TEST_P(RealGeometricMesh, StaysWithinEpsilonWithoutSlivers) {
   const auto& [name, relative] = GetParam();
-  const auto path = testing::shared_data("surfaces/" + name);
-  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/" << name << " is absent";
-  SurfaceMesh mesh = read_surface(path);
-  mesh.compact();
-  const SurfaceMesh input = mesh;
-  const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative});
+  const auto scan = simplify_shared_surface(name, {.hausdorff_relative = relative});
+  if (!scan) GTEST_SKIP() << "../shared/data/surfaces/" << name << " is absent";
+  const auto& [input, mesh, report, measured] = *scan;
   EXPECT_LT(report.output_triangle_count, report.input_triangle_count / 5);
-  const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
   EXPECT_LE(measured.max_mm, 1.02 * report.hausdorff_mm);
   const TriangleQualityReport quality = measure_triangle_quality(mesh);
   EXPECT_GE(quality.min_quality, 0.1);
@@ -66,16 +82,12 @@ INSTANTIATE_TEST_SUITE_P(Scans, RealGeometricMesh,
 // slivers between ridges that the ordinary passes may not remove; the closing repair takes them at
 // its own, wider cone. The bunny at 0.1% kept one at 0.014 before the repair had that cone.
 TEST(RealGeometricMesh, RepairKeepsTheQualityFloorUnderATightNormalCone) {
-  const auto path = testing::shared_data("surfaces/stanford_bunny_zipper.ply");
-  if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/stanford_bunny_zipper.ply is absent";
-  SurfaceMesh mesh = read_surface(path);
-  mesh.compact();
-  const SurfaceMesh input = mesh;
-  const SimplifyReport report = simplify(mesh, {.hausdorff_relative = 0.001, .normal_angle_deg = 20.0});
+  const auto scan = simplify_shared_surface("stanford_bunny_zipper.ply", {.hausdorff_relative = 0.001, .normal_angle_deg = 20.0});
+  if (!scan) GTEST_SKIP() << "../shared/data/surfaces/stanford_bunny_zipper.ply is absent";
+  const auto& [input, mesh, report, measured] = *scan;
   const TriangleQualityReport quality = measure_triangle_quality(mesh);
   EXPECT_GE(quality.min_quality, 0.1);
   EXPECT_GE(quality.min_angle_deg, 3.0);
-  const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
   EXPECT_LE(measured.max_mm, 1.02 * report.hausdorff_mm);
   EXPECT_EQ(find_self_intersections(mesh, 1).intersecting_pair_count, 0u);
   EXPECT_EQ(mesh.validate(), "");
@@ -88,15 +100,10 @@ TEST(RealGeometricMesh, RepairKeepsTheQualityFloorUnderATightNormalCone) {
 // Held to 0.92 ε: the checks work to 0.85 ε, and what the samples miss stays small.
 TEST(RealGeometricMesh, LongEdgesAreSampledAtTheirOwnStep) {
   for (const auto& [name, relative] : {std::pair<std::string, double>{"vtkdata_footbones.ply", 0.005}, {"jigsaw_hip.stl", 0.001}}) {
-    const auto path = testing::shared_data("surfaces/" + name);
-    if (path.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data/surfaces/" << name << " is absent";
-    SurfaceMesh mesh = read_surface(path);
-    mesh.compact();
-    const SurfaceMesh input = mesh;
-    const SimplifyReport report = simplify(mesh, {.hausdorff_relative = relative});
-    const HausdorffReport measured = measure_hausdorff(mesh, input, {.tolerance_mm = report.hausdorff_mm});
-    EXPECT_LE(measured.from_first_max_mm, 0.92 * report.hausdorff_mm) << name;
-    EXPECT_LE(measured.max_mm, 0.92 * report.hausdorff_mm) << name;
+    const auto scan = simplify_shared_surface(name, {.hausdorff_relative = relative});
+    if (!scan) GTEST_SKIP() << "../shared/data/surfaces/" << name << " is absent";
+    EXPECT_LE(scan->measured.from_first_max_mm, 0.92 * scan->report.hausdorff_mm) << name;
+    EXPECT_LE(scan->measured.max_mm, 0.92 * scan->report.hausdorff_mm) << name;
   }
 }
 
