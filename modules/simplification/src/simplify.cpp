@@ -42,8 +42,8 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 // and the brain template: at 100% it reached 1.13 ε on the hip bone, at 90% 1.04 ε on the
 // brain, at 85% at most 0.94 ε (docs/benchmarks.md).
 constexpr double kWorkingFraction = 0.85;
-// The most points a new edge is cut into by the result-to-input check (an edge longer than 64
-// working ε is sampled more sparsely; none of the Table I surfaces has one).
+// The most points a new edge is cut into by the result-to-input check: an edge longer than 64
+// working ε (at 0.5%, about a quarter of the bounding box's diagonal) is sampled more sparsely.
 constexpr int kMaxEdgeDivisions = 64;
 // The closing repair removes triangles below the quality floor; its flips and collapses keep
 // every check but take a normal cone of 60° (θ if wider). A sliver between ridges that a tight
