@@ -719,7 +719,7 @@ bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed, s
       }
     }
     // The new edges, each at its own step of at most ε, whatever the grid's. The distance from the
-    // result to the input peaks on the result's edges, its creases: on 15 of the 16 Table I rows
+    // result to the input peaks on the result's edges, its creases: on 11 of the 12 Table I rows
     // the densely measured worst point lay on an edge. An edge longer than 8 steps, on the grid's
     // 8 divisions, was sampled up to 2.5 ε apart, and the foot bones at 0.5% measured 0.996 ε.
     // Sampled so, that row measures 0.870 ε and the worst row 0.952 ε (not 0.996), for at most
