@@ -307,11 +307,11 @@ TEST(BuiltInDemo, RunsTheWholeChainOnThePhantom) {
   // collapse pass also collapses short edges to their middle (above quality 0.4) it was 0.580;
   // with those collapses held to the 0.3 floor only, 0.368. The geometric mesh whose long edges
   // are sampled at their own step (fourteenth session) gives 0.372, with two splits at the chord
-  // (0.178 without them). Held to issue 5's floor.
+  // (0.178 without them), and 0.462 with the polish's last repairs below 0.5.
   EXPECT_DOUBLE_EQ(report["config"]["simplify"]["normal_angle_deg"].get<double>(), 20.0);
   for (const auto& stage : report["stages"]) {
     if (stage["stage"] == "remesh") {
-      EXPECT_GE(stage["checks"]["quality"]["min_quality"].get<double>(), 0.3);
+      EXPECT_GE(stage["checks"]["quality"]["min_quality"].get<double>(), 0.4);
       EXPECT_GE(stage["remeshing"]["output_in_metric"]["fraction_unit_edges"].get<double>(), 0.95);
     }
   }

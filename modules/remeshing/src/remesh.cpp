@@ -73,6 +73,8 @@ constexpr double kSplitQualityFloor = 0.02;
 // A move must raise the worst quality of its ball by this factor: smaller gains cost a full check
 // each and change little (Nefertiti: 22k moves at 1.001, most of the remesher's time).
 constexpr double kRelocationGain = 1.01;
+// The quality below which the polish's last repair rounds still look at a triangle.
+constexpr double kPolishQuality = 0.5;
 // A split puts a point of the support on the edge: its triangles follow the surface better than
 // the ones they replace, even where a coarse input leaves the cone θ; it refuses only folds.
 const double kSplitCone = std::cos(75.0 * 3.14159265358979323846 / 180.0);
@@ -207,6 +209,8 @@ class Remesher {
   // kRepairCollapseLongEdge in the repair pass).
   double collapse_long_edge = kCollapseLongEdge;
   double quality_floor() const { return min_quality_; }
+  // The polish's last rounds raise the floor for a while (run_remesher).
+  void set_quality_floor(double floor) { min_quality_ = floor; }
   std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)> refusals{};
   // Split, collapse, flip, relocation: which operation refused, for the debug log.
   std::array<std::array<std::size_t, static_cast<std::size_t>(RemeshRefusal::kCount)>, 4> refusals_by_operation{};
@@ -1562,6 +1566,22 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
     remesher.relocation_pass();
     if (changes == 0) break;
   }
+  // Last, up to three repair rounds for the triangles below kPolishQuality (above the floor, no
+  // repair looked at them): with the floor raised so, every repair must leave no new triangle
+  // worse than the worst it replaces, so nothing gets worse. The main passes keep the user's
+  // floor: raising it for them (remesh.min_quality 0.4) took the liver at 0.1%, through the default
+  // 30° geometric mesh, from 3 to 10 triangles below 0.3. Measured over the 28 rows of the
+  // computational-mesh table (bench/remesh_table, 20°, corner proximity): triangles below 0.3 6 →
+  // 5 (the anisotropic Nefertiti at 0.1% 0.240 → 0.389), the worst triangle higher on 20 rows and
+  // lower on none (Nefertiti at 0.5% 0.300 → 0.501, the hip 0.383 → 0.545, the liver 0.303 →
+  // 0.333), unit edges within 0.1 point, 0.2% fewer triangles; through the 30° chain the liver
+  // 0.274 → 0.347 and 0.162 → 0.312 (none below 0.3), the brain at 0.1% 0.191 → 0.204; the
+  // built-in demo 0.372 → 0.462.
+  remesher.set_quality_floor(std::max(options.min_quality, kPolishQuality));
+  for (int round = 0; round < 3; ++round) {
+    if (remesher.repair_pass() == 0) break;
+  }
+  remesher.set_quality_floor(options.min_quality);
   static constexpr const char* kOperationNames[4] = {"split", "collapse", "flip", "relocation"};
   logger.debug("remesh: setup " + std::to_string(setup_seconds) + " s, passes: split " + std::to_string(pass_seconds[0]) + " s, collapse " +
                std::to_string(pass_seconds[1]) + " s, flip " + std::to_string(pass_seconds[2]) + " s, relocation " +
