@@ -786,6 +786,7 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction, 
   Vector3 position;
   CurveLocation location;
   const bool on_line = edge & kFeatureEdgeTags;
+  const Vector3 on_chord = (1.0 - fraction) * mesh_.position(a) + fraction * mesh_.position(b);
   if (on_line) {
     // The point at `fraction` of the line between a and b, on the reference's edge curves.
     if (!curve_[a.index()].vertex.valid() && !curve_[a.index()].edge.valid()) {
@@ -801,14 +802,12 @@ bool Remesher<Kind>::try_split(Corner c, double quality_floor, double fraction, 
     // straight-chorded ridge between two corners: the hip's split of one was refused for 0.9ε).
     // At the chord's point instead, the line stays on the polyline the mesh had (the new vertex
     // keeps its place on the curve, where a later move along the line may take it).
-    position = place == SplitPlace::kOnChord ? (1.0 - fraction) * mesh_.position(a) + fraction * mesh_.position(b)
-                                             : within_flat_envelope(position_at(location), curves_.triangle_near(location));
+    position = place == SplitPlace::kOnChord ? on_chord : within_flat_envelope(position_at(location), curves_.triangle_near(location));
     pending_metric_ = metric_at(location);
     pending_hint_ = curves_.triangle_near(location).index();
     pending_normal_ = Vector3{};
   } else {
     // From a smooth end's triangle (a feature end's may be across a ridge), else a global search.
-    const Vector3 on_chord = (1.0 - fraction) * mesh_.position(a) + fraction * mesh_.position(b);
     const ClosestPoint closest = has_normal(a.index())   ? support_.closest_point(on_chord, TriangleId(hint_[a.index()]))
                                  : has_normal(b.index()) ? support_.closest_point(on_chord, TriangleId(hint_[b.index()]))
                                                          : support_.closest_point(on_chord);
@@ -1465,9 +1464,19 @@ std::size_t Remesher<Kind>::repair_pass() {
     }
     // Insertion: split the longest edge (on a feature line, at the line's curve) when no new
     // triangle is worse than the ones it cuts — the way out where corners and ridges leave nothing
-    // to collapse.
-    int longest = 0;
+    // to collapse — then cut an edge off centre.
+    // Last, the same cuts at the chord's point. Where the surface folds across a smooth edge, the
+    // support's point pulls the new triangles out of the envelope, and where a ridge between two
+    // corners bends, its curve's point tilts a cap's halves out of the normal cone; the chord's
+    // point leaves every point of the surface where it is, so only the shapes can refuse it, and
+    // the new vertex gives the next round a vertex to move, a flip or a collapse. Measured over
+    // the 28 rows (bench/remesh_table at 20°, corner proximity), smooth edges only: triangles
+    // below 0.3 28 → 20; the liver at 0.1% 0.280 → 0.311 (anisotropic 0.235 → 0.304), the brain at
+    // 0.1% 0.146 → 0.229 (anisotropic 0.128 → 0.220). The lines too, through the default 30°
+    // geometric mesh: the brain at 0.1% 11 → 2 below 0.3 (worst 0.089 → 0.191, a cap on an 8.5 mm
+    // ridge chord), at 0.5% 9 → 8, the liver 3 → 1 and 6 → 2.
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) {
+      int longest = 0;
       double longest_length = 0.0;
       for (int i = 0; i < 3; ++i) {
         const Corner c = M::corner(TriangleId(t), i);
@@ -1477,26 +1486,14 @@ std::size_t Remesher<Kind>::repair_pass() {
           longest = i;
         }
       }
-      // try_split never lets its triangles be worse than the ones it cuts (this one among them), so
-      // this triangle's quality is the floor.
-      repaired = try_split(M::corner(TriangleId(t), longest), quality_of(TriangleId(t)));
+      const Corner longest_corner = M::corner(TriangleId(t), longest);
+      for (const SplitPlace place : {SplitPlace::kOnSupport, SplitPlace::kOnChord}) {
+        // try_split never lets its triangles be worse than the ones it cuts (this one among them),
+        // so this triangle's quality is the floor.
+        if (!repaired) repaired = try_split(longest_corner, quality_of(TriangleId(t)), 0.5, place);
+        if (!repaired) repaired = try_split_off_centre(TriangleId(t), place);
+      }
     }
-    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t));
-    // Last, the same cuts at the chord's point: the longest edge at its middle, then off centre.
-    // Where the surface folds across a smooth edge, the support's point pulls the new triangles out
-    // of the envelope, and where a ridge between two corners bends, its curve's point tilts a cap's
-    // halves out of the normal cone; the chord's point leaves every point of the surface where it
-    // is, so only the shapes can refuse it, and the new vertex gives the next round a vertex to
-    // move, a flip or a collapse. Measured over the 28 rows (bench/remesh_table at 20°, corner
-    // proximity), smooth edges only: triangles below 0.3 28 → 20; the liver at 0.1% 0.280 → 0.311
-    // (anisotropic 0.235 → 0.304), the brain at 0.1% 0.146 → 0.229 (anisotropic 0.128 → 0.220). The
-    // lines too, through the default 30° geometric mesh: the brain at 0.1% 11 → 2 below 0.3 (worst
-    // 0.089 → 0.191, a cap on an 8.5 mm ridge chord), at 0.5% 9 → 8, the liver 3 → 1 and 6 → 2.
-    const Corner longest_corner = M::corner(TriangleId(t), longest);
-    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) {
-      repaired = try_split(longest_corner, quality_of(TriangleId(t)), 0.5, SplitPlace::kOnChord);
-    }
-    if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_split_off_centre(TriangleId(t), SplitPlace::kOnChord);
     if (repaired) ++done;
   }
   return done;

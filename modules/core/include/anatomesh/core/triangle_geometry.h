@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <cmath>
 #include <limits>
@@ -270,7 +271,7 @@ inline bool triangles_overlap(const Vector3* t, const Vector3* u) {
 // size, far above rounding, so that this exit never decides a case the tests below would decide
 // otherwise; nearer the plane they decide.
 inline bool clearly_apart_at_contact(const Vector3* first, int first_mask, const Vector3* second, int second_mask) {
-  const int first_shared = (first_mask & 1) ? 0 : ((first_mask & 2) ? 1 : 2);
+  const int first_shared = std::countr_zero(static_cast<unsigned>(first_mask));
   const Vector3& origin = first[first_shared];
   const Vector3 edge_one = first[(first_shared + 1) % 3] - origin, edge_two = first[(first_shared + 2) % 3] - origin;
   const Vector3 normal = cross(edge_one, edge_two);
@@ -302,14 +303,12 @@ inline bool clearly_apart_at_contact(const Vector3* first, int first_mask, const
 // lies on an opposite edge).
 inline bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const std::array<std::uint32_t, 3>& first_vertices,
                             const Vector3* second, const std::uint32_t* second_vertices) {
-  int shared_vertices = 0, first_shared = -1, second_shared = -1, first_mask = 0, second_mask = 0;
+  int shared_vertices = 0, first_mask = 0, second_mask = 0;
   bool same_positions = true;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       if (first_vertices[i] == second_vertices[j]) {
         ++shared_vertices;
-        first_shared = i;
-        second_shared = j;
         first_mask |= 1 << i;
         second_mask |= 1 << j;
         same_positions = same_positions && first[i] == second[j];
@@ -323,6 +322,8 @@ inline bool overlap_beyond_contact(const std::array<Vector3, 3>& first, const st
     return false;
   }
   if (shared_vertices == 1) {
+    const int first_shared = std::countr_zero(static_cast<unsigned>(first_mask));
+    const int second_shared = std::countr_zero(static_cast<unsigned>(second_mask));
     const Vector3 &p = first[(first_shared + 1) % 3], &q = first[(first_shared + 2) % 3];
     const Vector3 &r = second[(second_shared + 1) % 3], &s = second[(second_shared + 2) % 3];
     if (segment_meets_triangle(p, q, second[0], second[1], second[2]) ||
