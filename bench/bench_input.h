@@ -1,5 +1,8 @@
 // How the benchmark programs read their inputs: a surface file as it is, or an image turned into
 // the surface of all its labels > 0 and smoothed with the project's defaults, as the pipeline does.
+// IMAGE#LABEL takes one label instead, its largest component (`anatomesh surface --label LABEL
+// --largest-component`, then `anatomesh smooth`): the frog's organs one by one, surfaces that no
+// setting was tuned on.
 #pragma once
 
 #include <cstdint>
@@ -25,13 +28,29 @@ class StderrLogger final : public Logger {
   }
 };
 
-inline SurfaceMesh read_bench_surface(const std::string& name) {
-  const bool image = name.ends_with(".mhd") || name.ends_with(".mha") || name.ends_with(".nii") || name.ends_with(".nii.gz") ||
-                     name.ends_with(".nrrd") || name.ends_with(".nhdr");
-  if (!image) return read_surface(name);
+inline bool is_image_name(const std::string& name) {
+  return name.ends_with(".mhd") || name.ends_with(".mha") || name.ends_with(".nii") || name.ends_with(".nii.gz") ||
+         name.ends_with(".nrrd") || name.ends_with(".nhdr");
+}
+
+inline SurfaceMesh read_bench_surface(const std::string& argument) {
+  // IMAGE#LABEL only where IMAGE names an image and LABEL is a number: a '#' may be part of a path.
+  std::size_t hash = argument.rfind('#');
+  if (hash != std::string::npos) {
+    const std::string label = argument.substr(hash + 1);
+    const bool number = !label.empty() && label.find_first_not_of("0123456789") == std::string::npos;
+    if (!number || !is_image_name(argument.substr(0, hash))) hash = std::string::npos;
+  }
+  const std::string name = hash == std::string::npos ? argument : argument.substr(0, hash);
+  if (!is_image_name(name)) return read_surface(name);
   const Image volume = read_image(name);
   ExtractionOptions extraction;
-  for (std::int32_t label = 1; label < 256; ++label) extraction.labels.push_back(label);
+  if (hash != std::string::npos) {
+    extraction.labels.push_back(static_cast<std::int32_t>(std::stoi(argument.substr(hash + 1))));
+    extraction.largest_component = true;
+  } else {
+    for (std::int32_t label = 1; label < 256; ++label) extraction.labels.push_back(label);
+  }
   SurfaceMesh mesh = extract_surface(volume, extraction);
   smooth_taubin(mesh, {});
   return mesh;
