@@ -6,8 +6,9 @@
 // The checks, in the order they run (cheapest and most refusing first):
 //   shape     — no new triangle flat or below the quality floor in the metric;
 //   topology  — SurfaceMesh's link, valence and boundary rules;
-//   surface   — every new vertex, and a barycentric grid of step ≈ ε over every new triangle,
-//               within 0.9ε of the flat reference (the input the promise is measured against);
+//   surface   — every new vertex, a barycentric grid of step ≈ ε over every new triangle and its
+//               edges at a step of at most ε/2, within 0.9ε of the flat reference (the input the
+//               promise is measured against);
 //               each new triangle's normal within θ of the support's normal at its smooth
 //               vertices (at its centre when all three are feature vertices), or no farther than
 //               the triangles it replaces: no flipped or folded triangle;
@@ -83,6 +84,12 @@ constexpr std::uint32_t kPending = 0xFFFFFFFEu;  // the vertex or triangle a spl
 // piecewise-flat input can be a little farther, so the checks keep a small margin, and vertices
 // where the support bulges off the input are pulled closer to it.
 constexpr double kCheckMargin = 0.9;
+// The new triangles' edges are checked again at a step of at most ε/2 (in units of ε), up to 64
+// points: the distance back to a creased reference peaks on them, between the grid's points (a
+// frog organ at 0.5%, bench/frog_organs.sh, measured 0.99ε on a 4.1 mm edge sampled every ε;
+// 0.94ε over all 48 rows with this step; the liver's remesh at 0.1% 4.53-4.70 -> 4.99-5.28 s).
+constexpr double kEdgeSampleStep = 0.5;
+constexpr int kMaxEdgeDivisions = 64;
 constexpr double kVertexPull = 0.5;
 // The input's samples (vertices, a grid inside each triangle, edges at a step of at most ε) are
 // checked with a wider margin than the new triangles' grid: at 0.9 the brain's anisotropic unit
@@ -536,6 +543,31 @@ class Remesher {
           // from the nearest corner's.
           if (!start.valid()) start = TriangleId(hint_of(k.vertices[i >= j && i >= l ? 0 : (j >= l ? 1 : 2)]));
           if (!near_flat_input(p, start)) {
+            refuse(RemeshRefusal::kSurfaceEnvelope);
+            return false;
+          }
+        }
+      }
+      // Each edge again at its own step of at most ε/2 where the grid's is longer: the distance
+      // back to a creased input peaks on the result's edges, between the grid's points.
+      for (int e = 0; e < 3; ++e) {
+        const Vector3& from = k.points[e];
+        const Vector3& to = k.points[(e + 1) % 3];
+        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / (kEdgeSampleStep * epsilon_))), 1, kMaxEdgeDivisions);
+        if (divisions <= n) continue;  // the grid's own points on this edge are as close
+        // An edge between two new triangles once, from the one that has it in increasing order.
+        const std::uint32_t a = k.vertices[e], b = k.vertices[(e + 1) % 3];
+        if (a > b && std::any_of(changed.begin(), changed.end(), [&](const Candidate& other) {
+              for (int f = 0; f < 3; ++f) {
+                if (other.vertices[f] == b && other.vertices[(f + 1) % 3] == a) return true;
+              }
+              return false;
+            })) {
+          continue;
+        }
+        TriangleId edge_start(hint_of(k.vertices[e]));
+        for (int step = 1; step < divisions; ++step) {
+          if (!near_flat_input(from + (static_cast<double>(step) / divisions) * (to - from), edge_start)) {
             refuse(RemeshRefusal::kSurfaceEnvelope);
             return false;
           }
