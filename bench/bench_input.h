@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string_view>
 #include <string>
 
@@ -35,18 +36,20 @@ inline bool is_image_name(const std::string& name) {
 
 inline SurfaceMesh read_bench_surface(const std::string& argument) {
   // IMAGE#LABEL only where IMAGE names an image and LABEL is a number: a '#' may be part of a path.
-  std::size_t hash = argument.rfind('#');
-  if (hash != std::string::npos) {
-    const std::string label = argument.substr(hash + 1);
-    const bool number = !label.empty() && label.find_first_not_of("0123456789") == std::string::npos;
-    if (!number || !is_image_name(argument.substr(0, hash))) hash = std::string::npos;
+  std::string name = argument;
+  std::optional<std::int32_t> label;
+  if (const std::size_t hash = argument.rfind('#'); hash != std::string::npos) {
+    const std::string digits = argument.substr(hash + 1);
+    if (!digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos && is_image_name(argument.substr(0, hash))) {
+      name = argument.substr(0, hash);
+      label = static_cast<std::int32_t>(std::stoi(digits));
+    }
   }
-  const std::string name = hash == std::string::npos ? argument : argument.substr(0, hash);
   if (!is_image_name(name)) return read_surface(name);
   const Image volume = read_image(name);
   ExtractionOptions extraction;
-  if (hash != std::string::npos) {
-    extraction.labels.push_back(static_cast<std::int32_t>(std::stoi(argument.substr(hash + 1))));
+  if (label) {
+    extraction.labels.push_back(*label);
     extraction.largest_component = true;
   } else {
     for (std::int32_t label = 1; label < 256; ++label) extraction.labels.push_back(label);

@@ -84,8 +84,9 @@ constexpr std::uint32_t kPending = 0xFFFFFFFEu;  // the vertex or triangle a spl
 // piecewise-flat input can be a little farther, so the checks keep a small margin, and vertices
 // where the support bulges off the input are pulled closer to it.
 constexpr double kCheckMargin = 0.9;
-// The new triangles' edges are checked again at a step of at most ε/2 (in units of ε), up to 64
-// points: the distance back to a creased reference peaks on them, between the grid's points (a
+// The new triangles' edges are checked again at a step of at most ε/2 (in units of ε), in up to
+// kMaxEdgeDivisions pieces, as the reference's edges are sampled (at ε) for the input side: the
+// distance back to a creased reference peaks on them, between the grid's points (a
 // frog organ at 0.5%, bench/frog_organs.sh, measured 0.99ε on a 4.1 mm edge sampled every ε;
 // 0.94ε over all 48 rows with this step; the liver's remesh at 0.1% 4.53-4.70 -> 4.99-5.28 s).
 constexpr double kEdgeSampleStep = 0.5;
@@ -549,7 +550,9 @@ class Remesher {
         }
       }
       // Each edge again at its own step of at most ε/2 where the grid's is longer: the distance
-      // back to a creased input peaks on the result's edges, between the grid's points.
+      // back to a creased input peaks on the result's edges, between the grid's points. The ball's
+      // rim too: its edges were checked when made, but flat_within descends from a start triangle
+      // and may answer otherwise from another (leaving the rim out changed 15 of the 76 rows).
       for (int e = 0; e < 3; ++e) {
         const Vector3& from = k.points[e];
         const Vector3& to = k.points[(e + 1) % 3];
@@ -630,7 +633,7 @@ class Remesher {
         const Vector3& from = p[(e + 1) % 3];
         const Vector3& to = p[(e + 2) % 3];
         // An edge shorter than ε needs no point between its ends (a dense input: vertices suffice).
-        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 1, 64);
+        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 1, kMaxEdgeDivisions);
         for (int k = 1; k < divisions; ++k) attach(from + (static_cast<double>(k) / divisions) * (to - from), t);
       }
     }
