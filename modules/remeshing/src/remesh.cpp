@@ -12,8 +12,8 @@
 //               each new triangle's normal within θ of the support's normal at its smooth
 //               vertices (at its centre when all three are feature vertices), or no farther than
 //               the triangles it replaces: no flipped or folded triangle;
-//   input     — the reference's samples (vertices, a grid inside each triangle, points at most ε
-//               apart on each edge), each attached to a working triangle, within 0.9ε of the new
+//   input     — the reference's samples (vertices, a grid inside each triangle, points at most
+//               ε/2 apart on each edge), each attached to a working triangle, within 0.9ε of the new
 //               triangles (first fit): the other side of the two-sided bound;
 //   crossing  — no new triangle meets a nearby triangle (a spatial hash of all triangles).
 // The metric kind is a template parameter: isotropic fields run with scalar sizes, anisotropic
@@ -85,14 +85,17 @@ constexpr std::uint32_t kPending = 0xFFFFFFFEu;  // the vertex or triangle a spl
 // where the support bulges off the input are pulled closer to it.
 constexpr double kCheckMargin = 0.9;
 // The new triangles' edges are checked again at a step of at most ε/2 (in units of ε), in up to
-// kMaxEdgeDivisions pieces, as the reference's edges are sampled (at ε) for the input side: the
-// distance back to a creased reference peaks on them, between the grid's points (a
-// frog organ at 0.5%, bench/frog_organs.sh, measured 0.99ε on a 4.1 mm edge sampled every ε;
-// 0.94ε over all 48 rows with this step; the liver's remesh at 0.1% 4.53-4.70 -> 4.99-5.28 s).
+// kMaxEdgeDivisions pieces, and the reference's edges are sampled at the same step for the input
+// side: the distance between a creased surface and a smoother one peaks on the creases, between
+// the grid's points. Result side: a frog organ at 0.5% (bench/frog_organs.sh) measured 0.99ε on a
+// 4.1 mm edge sampled every ε, 0.94ε over all 48 rows at ε/2 (the liver's remesh at 0.1%
+// 4.53-4.70 -> 4.99-5.28 s). Input side: with a metric that sizes ridge lines finer (an
+// experiment of the fifteenth session), the MNI brain at 0.1% measured 1.005ε, input to result,
+// between two samples of a reference edge taken every ε; at ε/2 0.92ε (docs/benchmarks.md).
 constexpr double kEdgeSampleStep = 0.5;
 constexpr int kMaxEdgeDivisions = 64;
 constexpr double kVertexPull = 0.5;
-// The input's samples (vertices, a grid inside each triangle, edges at a step of at most ε) are
+// The input's samples (vertices, a grid inside each triangle, edges at a step of at most ε/2) are
 // checked with a wider margin than the new triangles' grid: at 0.9 the brain's anisotropic unit
 // mesh at 0.1% measured 1.03 ε from its geometric mesh, input to result; at 0.85, 0.93 ε.
 constexpr double kInputMargin = 0.85;
@@ -609,7 +612,7 @@ class Remesher {
       const auto v = mesh_.triangle(TriangleId(t));
       const Vector3 p[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
       // A barycentric grid of step about ε along the longest edge (2 to 8 divisions): its interior
-      // points. Edges are sampled apart, at a step of at most ε (up to 64 divisions), each once
+      // points. Edges are sampled apart, at a step of at most ε/2 (up to 64 divisions), each once
       // (from the triangle with the smaller corner): along a crease between large flat triangles
       // the smooth result cuts the corner, and the distance back to it peaks there.
       const double longest = std::sqrt(std::max({squared_norm(p[1] - p[0]), squared_norm(p[2] - p[1]), squared_norm(p[0] - p[2])}));
@@ -632,8 +635,8 @@ class Remesher {
         if (!owns_edge[e]) continue;
         const Vector3& from = p[(e + 1) % 3];
         const Vector3& to = p[(e + 2) % 3];
-        // An edge shorter than ε needs no point between its ends (a dense input: vertices suffice).
-        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / epsilon_)), 1, kMaxEdgeDivisions);
+        // An edge shorter than ε/2 needs no point between its ends (a dense input: vertices suffice).
+        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / (kEdgeSampleStep * epsilon_))), 1, kMaxEdgeDivisions);
         for (int k = 1; k < divisions; ++k) attach(from + (static_cast<double>(k) / divisions) * (to - from), t);
       }
     }
