@@ -382,6 +382,11 @@ class Remesher {
   }
   // Within ε of the flat reference only (the points between the support-checked ones).
   bool near_flat_input(const Vector3& p, TriangleId& start) const { return flat_within(p, start, check_epsilon_squared_); }
+  // The pieces an edge is cut into to be sampled at a step of at most kEdgeSampleStep·ε, on both
+  // sides of the check (at least one, at most kMaxEdgeDivisions).
+  int edge_divisions(const Vector3& from, const Vector3& to) const {
+    return std::clamp(static_cast<int>(std::ceil(distance(from, to) / (kEdgeSampleStep * epsilon_))), 1, kMaxEdgeDivisions);
+  }
   // A point of the support, pulled toward the flat reference when the support bulges farther than
   // kVertexPull·ε from it (the promise is the distance to the input surface, whose smooth interpolation the
   // support is): the nearest point of the flat reference, plus kVertexPull·ε toward p.
@@ -559,7 +564,7 @@ class Remesher {
       for (int e = 0; e < 3; ++e) {
         const Vector3& from = k.points[e];
         const Vector3& to = k.points[(e + 1) % 3];
-        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / (kEdgeSampleStep * epsilon_))), 1, kMaxEdgeDivisions);
+        const int divisions = edge_divisions(from, to);
         if (divisions <= n) continue;  // the grid's own points on this edge are as close
         // An edge between two new triangles once, from the one that has it in increasing order.
         const std::uint32_t a = k.vertices[e], b = k.vertices[(e + 1) % 3];
@@ -612,7 +617,7 @@ class Remesher {
       const auto v = mesh_.triangle(TriangleId(t));
       const Vector3 p[3] = {mesh_.position(VertexId(v[0])), mesh_.position(VertexId(v[1])), mesh_.position(VertexId(v[2]))};
       // A barycentric grid of step about ε along the longest edge (2 to 8 divisions): its interior
-      // points. Edges are sampled apart, at a step of at most ε/2 (up to 64 divisions), each once
+      // points. Edges are sampled apart, at a step of at most ε/2 (edge_divisions), each once
       // (from the triangle with the smaller corner): along a crease between large flat triangles
       // the smooth result cuts the corner, and the distance back to it peaks there.
       const double longest = std::sqrt(std::max({squared_norm(p[1] - p[0]), squared_norm(p[2] - p[1]), squared_norm(p[0] - p[2])}));
@@ -636,7 +641,7 @@ class Remesher {
         const Vector3& from = p[(e + 1) % 3];
         const Vector3& to = p[(e + 2) % 3];
         // An edge shorter than ε/2 needs no point between its ends (a dense input: vertices suffice).
-        const int divisions = std::clamp(static_cast<int>(std::ceil(distance(from, to) / (kEdgeSampleStep * epsilon_))), 1, kMaxEdgeDivisions);
+        const int divisions = edge_divisions(from, to);
         for (int k = 1; k < divisions; ++k) attach(from + (static_cast<double>(k) / divisions) * (to - from), t);
       }
     }
