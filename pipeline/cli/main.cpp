@@ -420,7 +420,8 @@ int main(int argc, char** argv) {
       const auto& smoothing = report["smoothing"];
       std::cout << smooth_output << ": volume change " << smoothing["volume_change_percent"] << " %, max displacement "
                 << smoothing["max_displacement_mm"] << " mm, roughness " << smoothing["roughness_before_deg"] << " -> "
-                << smoothing["roughness_after_deg"] << " deg\n";
+                << smoothing["roughness_after_deg"] << " deg, " << smoothing["thickness_held_vertex_count"]
+                << " vertices held by the thickness bound\n";
       return 0;
     }
     if (*simplify_command) {

@@ -133,6 +133,12 @@ const std::vector<KeyDescriptor>& table() {
        "its ring within its tangent plane, when that raises the worst quality of its triangles and turns none of "
        "their normals by more than 30 deg. Evens out marching-cubes slivers, whose noisy normals would become "
        "ridges and corners for the later stages; 0 turns it off.", ""},
+      {"smooth", "min_thickness_fraction", ValueType::kReal, "", 0.5, 0.0, 0.9, {},
+       "The least fraction of its width that a thin part keeps. The filter does not shrink an organ, but it "
+       "thins a strand or sheet a voxel or two across (50 iterations took a 1 x 1.5 mm strand of the frog's "
+       "label map to 0.15 x 0.2 mm). Each vertex may move inward by at most (1 - this) / 2 of its local "
+       "thickness, the distance along its inward normal to the far side of the input surface (looked for up "
+       "to 8 mean edge lengths; thicker parts are never held). 0 turns the bound off.", ""},
       {"smooth", "preserve_ridges", ValueType::kBool, "", false, 0, 0, {},
        "Detect ridges first and let ridge vertices move only along them. Off by default: on raw voxel "
        "surfaces every staircase step looks like a ridge.", ""},

@@ -73,6 +73,7 @@ nlohmann::json to_json(const SmoothingReport& r) {
           {"tangential_moves", r.tangential_move_count},
           {"min_quality_before", r.min_quality_before},
           {"min_quality_after", r.min_quality_after},
+          {"thickness_held_vertex_count", r.thickness_held_vertex_count},
           {"reverted_vertex_count", r.reverted_vertex_count},
           {"self_intersecting_pairs_after", r.self_intersecting_pairs_after},
           {"seconds", r.seconds}};

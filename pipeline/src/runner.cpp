@@ -158,6 +158,7 @@ SmoothingOptions smoothing_options(const CaseConfig& config) {
   options.keep_label_interfaces = config.get_bool("smooth.keep_label_interfaces");
   options.prevent_self_intersections = config.get_bool("smooth.prevent_self_intersections");
   options.tangential_iterations = static_cast<int>(config.get_integer("smooth.tangential_iterations"));
+  options.min_thickness_fraction = config.get_real("smooth.min_thickness_fraction");
   return options;
 }
 

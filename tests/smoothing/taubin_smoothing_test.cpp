@@ -112,6 +112,61 @@ TEST(TaubinSmoothing, RejectsShrinkingParameters) {
   EXPECT_THROW(smooth_taubin(sphere, {.tangential_iterations = 1001}), Error);
 }
 
+// A block of 8 x 8 x 8 voxels with a rod one voxel across (1 x 1 x 16 mm) sticking out of it:
+// the filter does not shrink the block, but the rod is a high frequency and the unbounded filter
+// thins it (measured: to 0.11 of its width). With the thickness bound, each side of the
+// rod moves in by at most a quarter of its width, so it keeps at least half; the block's faces,
+// whose far side is 8 voxels away, are not held.
+Image block_with_rod() {
+  Image image;
+  image.size = {14, 14, 32};
+  image.values.assign(image.voxel_count(), 0.0f);
+  for (std::size_t k = 2; k < 10; ++k) {
+    for (std::size_t j = 3; j < 11; ++j) {
+      for (std::size_t i = 3; i < 11; ++i) image.values[image.linear_index(i, j, k)] = 1.0f;
+    }
+  }
+  for (std::size_t k = 10; k < 26; ++k) image.values[image.linear_index(7, 7, k)] = 1.0f;
+  return image;
+}
+
+// The rod's width along x at height z: the x extent of the vertices within a quarter voxel of z.
+double rod_width_at(const SurfaceMesh& mesh, double z) {
+  double low = 1e300, high = -1e300;
+  for (std::uint32_t v = 0; v < mesh.vertex_slot_count(); ++v) {
+    const Vector3 p = mesh.position(VertexId(v));
+    if (std::abs(p.z - z) > 0.25 || p.z < 12.0) continue;
+    low = std::min(low, p.x);
+    high = std::max(high, p.x);
+  }
+  return high - low;
+}
+
+TEST(TaubinSmoothing, ThinStrandKeepsHalfItsWidth) {
+  const SurfaceMesh input = extract_surface(block_with_rod(), {.threshold = 0.5});
+  const double raw_width = rod_width_at(input, 18.0);
+  ASSERT_NEAR(raw_width, 1.0, 1e-9);  // marching cubes puts the rod's sides half a voxel out
+
+  SurfaceMesh unbounded = input;
+  const SmoothingReport unbounded_report = smooth_taubin(unbounded, {.min_thickness_fraction = 0.0});
+  EXPECT_EQ(unbounded_report.thickness_held_vertex_count, 0u);
+  EXPECT_LT(rod_width_at(unbounded, 18.0), 0.4 * raw_width) << "the case no longer thins the rod without the bound";
+
+  SurfaceMesh bounded = input;
+  const SmoothingReport report = smooth_taubin(bounded, {});
+  EXPECT_GE(rod_width_at(bounded, 18.0), 0.5 * raw_width - 1e-6);
+  EXPECT_GT(report.thickness_held_vertex_count, 0u);
+  // Only the rod and the block's rim near it are held: most of the block moves freely.
+  EXPECT_LT(report.thickness_held_vertex_count, input.vertex_count() / 2);
+  EXPECT_EQ(bounded.validate(), "");
+  // The staircase is smoothed as much as without the bound (the block's rounded edges and corners
+  // dominate this measure: 26.2 -> 24.0 deg unbounded, measured).
+  EXPECT_LT(report.roughness_after_deg, unbounded_report.roughness_after_deg + 0.5);
+  EXPECT_LT(report.roughness_after_deg, report.roughness_before_deg);
+  EXPECT_THROW(smooth_taubin(bounded, {.min_thickness_fraction = -0.1}), Error);
+  EXPECT_THROW(smooth_taubin(bounded, {.min_thickness_fraction = 0.95}), Error);
+}
+
 TEST(TaubinSmoothing, EnclosedVolumeOfCube) {
   EXPECT_NEAR(enclosed_volume(testing::make_cube(2.0)), 8.0, 1e-12);
 }

@@ -13,6 +13,7 @@
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/core/triangle_geometry.h"
+#include "anatomesh/core/triangle_grid.h"
 #include "anatomesh/verification/quality.h"
 #include "anatomesh/verification/self_intersection.h"
 
@@ -134,6 +135,113 @@ void laplacian_step(const Rings& rings, const VertexMotion& motion, SmoothingWei
           break;
         }
       }
+    }
+  });
+}
+
+// The distance along the ray origin + t·direction (t > 0) to triangle abc, or infinity when the
+// ray misses it (Möller and Trumbore's test; a ray in the triangle's plane misses).
+double ray_hit(const Vector3& origin, const Vector3& direction, const Vector3& a, const Vector3& b, const Vector3& c) {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const Vector3 edge1 = b - a, edge2 = c - a;
+  const Vector3 p = cross(direction, edge2);
+  const double determinant = dot(edge1, p);
+  if (!(std::abs(determinant) > 1e-300)) return kInfinity;
+  const double inverse = 1.0 / determinant;
+  const Vector3 to_origin = origin - a;
+  const double u = dot(to_origin, p) * inverse;
+  if (u < 0.0 || u > 1.0) return kInfinity;
+  const Vector3 q = cross(to_origin, edge1);
+  const double v = dot(direction, q) * inverse;
+  if (v < 0.0 || u + v > 1.0) return kInfinity;
+  const double t = dot(edge2, q) * inverse;
+  return t > 0.0 ? t : kInfinity;
+}
+
+// How far each free vertex may move inward (SmoothingOptions::min_thickness_fraction): its unit
+// outward normal at the input position and the largest inward motion allowed, infinity where the
+// far side of the surface is not found within the search distance (or the vertex is not free).
+struct ThicknessBound {
+  std::vector<Vector3> outward;
+  std::vector<double> max_inward;
+  std::size_t bounded_vertex_count = 0;  // vertices with a finite bound
+};
+
+ThicknessBound measure_thickness_bound(const SurfaceMesh& mesh, const VertexMotion& motion, double fraction) {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const std::uint32_t vertex_slots = mesh.vertex_slot_count();
+  ThicknessBound bound;
+  bound.outward.assign(vertex_slots, Vector3{});
+  bound.max_inward.assign(vertex_slots, kInfinity);
+  double edge_length_sum = 0.0;
+  std::size_t edge_count = 0;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = mesh.triangle(TriangleId(t));
+    const Vector3 &a = mesh.position(VertexId(v[0])), &b = mesh.position(VertexId(v[1])), &c = mesh.position(VertexId(v[2]));
+    const Vector3 area_normal = cross(b - a, c - a);  // twice the area, so the sum is area-weighted
+    for (std::uint32_t w : v) bound.outward[w] += area_normal;
+    edge_length_sum += distance(a, b) + distance(b, c) + distance(c, a);
+    edge_count += 3;
+  }
+  if (edge_count == 0) return bound;
+  const double mean_edge = edge_length_sum / static_cast<double>(edge_count);
+  if (!(mean_edge > 0.0)) return bound;
+  // Eight mean edge lengths: the filter moves a vertex of a marching-cubes surface by about one
+  // voxel at most (1.23 mm on the frog's label 13, 1 mm voxels), so with the default fraction the
+  // bound can only hold a vertex whose thickness is below four times that.
+  const double search = 8.0 * mean_edge;
+  const double cell = 2.0 * mean_edge;
+  TriangleGrid grid(cell, mesh.triangle_slot_count());
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = mesh.triangle(TriangleId(t));
+    grid.insert(t, mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2])));
+  }
+  const double kept_side = 0.5 * (1.0 - fraction);
+  // The grid is only read from here on: the queries run in parallel.
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, vertex_slots, 1024), [&](const tbb::blocked_range<std::uint32_t>& range) {
+    for (std::uint32_t v = range.begin(); v != range.end(); ++v) {
+      const double length = norm(bound.outward[v]);
+      if (motion.motion[v] != Motion::kFree || !(length > 0.0)) {
+        bound.outward[v] = Vector3{};
+        continue;
+      }
+      bound.outward[v] = bound.outward[v] / length;
+      const Vector3 origin = mesh.position(VertexId(v));
+      const Vector3 inward = -1.0 * bound.outward[v];
+      double nearest = kInfinity;
+      // Along the ray a cell at a time, nearest first: the first stretch with a hit ends the search.
+      for (double start = 0.0; start < search && !(nearest <= start); start += cell) {
+        const double end = std::min(start + cell, search);
+        const Vector3 from = origin + start * inward, to = origin + end * inward;
+        grid.for_each_near(component_min(from, to), component_max(from, to), [&](std::uint32_t t) {
+          const auto w = mesh.triangle(TriangleId(t));
+          if (w[0] == v || w[1] == v || w[2] == v) return;
+          nearest = std::min(nearest, ray_hit(origin, inward, mesh.position(VertexId(w[0])), mesh.position(VertexId(w[1])),
+                                              mesh.position(VertexId(w[2]))));
+        });
+      }
+      if (nearest <= search) bound.max_inward[v] = kept_side * nearest;
+    }
+  });
+  bound.bounded_vertex_count = static_cast<std::size_t>(
+      std::count_if(bound.max_inward.begin(), bound.max_inward.end(), [](double m) { return m < std::numeric_limits<double>::infinity(); }));
+  return bound;
+}
+
+// Puts each vertex that has moved inward farther than its bound back onto the bound, along its
+// input normal, and marks it in `held`.
+void hold_thickness(const ThicknessBound& bound, const std::vector<Vector3>& original, std::vector<Vector3>& positions,
+                    std::vector<std::uint8_t>& held) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      const double limit = bound.max_inward[v];
+      if (!(limit < std::numeric_limits<double>::infinity())) continue;
+      const double inward = -dot(positions[v] - original[v], bound.outward[v]);
+      if (!(inward > limit)) continue;
+      positions[v] += (inward - limit) * bound.outward[v];
+      held[v] = 1;
     }
   });
 }
@@ -265,6 +373,9 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   if (options.tangential_iterations < 0 || options.tangential_iterations > 1000) {
     throw Error("smooth: tangential_iterations must be in [0, 1000], got " + std::to_string(options.tangential_iterations));
   }
+  if (!(options.min_thickness_fraction >= 0.0 && options.min_thickness_fraction <= 0.9)) {
+    throw Error("smooth: min_thickness_fraction must be in [0, 0.9] (0: no bound), got " + std::to_string(options.min_thickness_fraction));
+  }
   if (!(options.lambda > 0.0 && options.lambda < 1.0)) {
     throw Error("smooth: lambda must be in (0, 1), got " + std::to_string(options.lambda));
   }
@@ -292,10 +403,18 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   std::vector<Vector3> current(mesh.positions().begin(), mesh.positions().end());
   const std::vector<Vector3> original = current;
   std::vector<Vector3> scratch(current.size());
+  ThicknessBound thickness;
+  std::vector<std::uint8_t> held;
+  if (options.min_thickness_fraction > 0.0 && options.iterations > 0) {
+    thickness = measure_thickness_bound(mesh, motion, options.min_thickness_fraction);
+    held.assign(current.size(), 0);
+  }
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     laplacian_step(rings, motion, options.weighting, options.lambda, current, scratch);
     laplacian_step(rings, motion, options.weighting, options.mu, scratch, current);
+    if (thickness.bounded_vertex_count > 0) hold_thickness(thickness, original, current, held);
   }
+  report.thickness_held_vertex_count = static_cast<std::size_t>(std::count(held.begin(), held.end(), std::uint8_t{1}));
   {
     std::vector<std::uint32_t> fan;
     for (int sweep = 0; sweep < options.tangential_iterations; ++sweep) {

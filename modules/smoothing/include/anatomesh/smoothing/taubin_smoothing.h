@@ -38,6 +38,16 @@ struct SmoothingOptions {
   // every later stage must keep (measured on the MNI brain: the geometric mesh's worst triangle
   // at 0.1%, 0.042, was an input triangle enclosed by such ridges; docs/benchmarks.md).
   int tangential_iterations = 10;
+  // The filter is non-shrinking for the low frequencies only: a strand or sheet a voxel or two
+  // across is a high frequency, and 50 pairs thin it to a fraction of its width (the frog's label
+  // 13: a strand of 1 x 1.5 mm became 0.15 x 0.2 mm, whose two sides no later stage meshes with
+  // good triangles; a vessel that thin has lost most of its lumen). Each vertex's local thickness
+  // is the distance from it along its inward normal to the far side of the input surface, looked
+  // for up to 8 mean edge lengths; after each λ|μ pair a vertex is held so that it has moved
+  // inward by at most (1 − min_thickness_fraction) / 2 of that thickness, so that a structure
+  // whose two sides both move in keeps at least this fraction of its width. Thicker parts (most
+  // of an organ) are never held. 0 turns the bound off; at most 0.9.
+  double min_thickness_fraction = 0.5;
 };
 
 struct SmoothingReport {
@@ -58,6 +68,7 @@ struct SmoothingReport {
   std::size_t tangential_move_count = 0;            // vertex moves of the tangential relaxation, over all sweeps
   double min_quality_before = 0.0;                  // worst triangle quality, 4√3·area/Σl²
   double min_quality_after = 0.0;
+  std::size_t thickness_held_vertex_count = 0;     // vertices the thickness bound held back at least once
   std::size_t reverted_vertex_count = 0;            // vertices that gave back any displacement to stop a crossing
   std::size_t self_intersecting_pairs_after = 0;    // crossings left (only those of the input)
   double seconds = 0.0;
