@@ -7,6 +7,8 @@
 #
 # usage: bench/frog_organs.sh [BUILD_DIRECTORY] [LABEL...]
 #   BUILD_DIRECTORY defaults to build; the labels to 2 3 4 5 6 7 8 9 11 12 13 15.
+# SIMPLIFY_NORMAL_ANGLE and SIMPLIFY_MIN_QUALITY in the environment reach remesh_table (the geometric
+# mesh's θ and quality floor).
 # Prints the remesh_table rows per setting, then one summary line per setting: rows whose worst
 # triangle is below issue 5's 0.3, rows under 95% unit edges, the lowest worst triangle.
 set -euo pipefail

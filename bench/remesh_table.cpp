@@ -11,6 +11,7 @@
 // kind (plain, ridge, label interface, boundary). DIAGNOSE_QUALITY=1 lists the triangles below
 // 0.3: their vertex and edge tags, edge lengths in mm and in the output metric, and centres.
 // NORMAL_ANGLE=A sets the remesher's normal cone (default 45°), MIN_QUALITY=Q its quality floor (0.3).
+// SIMPLIFY_NORMAL_ANGLE=A and SIMPLIFY_MIN_QUALITY=Q set the geometric mesh's θ and quality floor.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -48,9 +49,10 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     try {
       SurfaceMesh mesh = bench::read_bench_surface(argv[i]);
-      // SIMPLIFY_NORMAL_ANGLE: the geometric mesh's θ (default the simplifier's).
+      // SIMPLIFY_NORMAL_ANGLE, SIMPLIFY_MIN_QUALITY: the geometric mesh's θ and floor (default the simplifier's).
       SimplifyOptions simplify_options{.hausdorff_relative = relative};
       if (const char* angle = std::getenv("SIMPLIFY_NORMAL_ANGLE")) simplify_options.normal_angle_deg = std::atof(angle);
+      if (const char* floor = std::getenv("SIMPLIFY_MIN_QUALITY")) simplify_options.min_quality = std::atof(floor);
       if (geometric) simplify(mesh, simplify_options);
       mesh.compact();
       const SurfaceMesh input = mesh;

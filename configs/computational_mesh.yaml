@@ -12,6 +12,8 @@ simplify:
   # it closer to the smoothed surface, a better support (on the phantom: 1,830 -> 2,246 triangles,
   # the computational mesh's worst triangle 0.367 -> 0.415; docs/benchmarks.md).
   normal_angle_deg: 20
+  # simplify.min_quality is 0.5 here without being given: a case that remeshes gets the higher
+  # shape floor (no long needles for the support to twist over; docs/config.md).
 remesh:
   hausdorff_relative: 0.001   # the computational mesh within 0.1% of the geometric mesh
   gradation: 1.3

@@ -178,6 +178,11 @@ CaseConfig default_case() {
   return config;
 }
 
+// simplify.min_quality where a remesh stage follows in the same case (measured in
+// docs/benchmarks.md, Table II's seventeenth-session notes): needles of the geometric mesh are
+// where the remesher's support twists and its splits fold.
+constexpr double kRemeshedGeometricMinQuality = 0.5;
+
 void finalize_case(CaseConfig& config, const std::string& where) {
   const bool has_input = config.has_value("input");
   const bool has_phantom = config.has_value("phantom.shape");
@@ -225,6 +230,12 @@ void finalize_case(CaseConfig& config, const std::string& where) {
                   format_value(config.value("stages")));
     }
     last = position;
+  }
+  // A geometric mesh that this case remeshes gets the simplifier's higher shape floor unless the
+  // config gives one (simplify.min_quality's description has the measurements).
+  if (std::find(stages.begin(), stages.end(), "simplify") != stages.end() &&
+      std::find(stages.begin(), stages.end(), "remesh") != stages.end() && !config.is_set("simplify.min_quality")) {
+    config.set(*find_key("simplify", "min_quality"), kRemeshedGeometricMinQuality, false);
   }
   const std::string& name = config.get_string("name");
   if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos || name == "." || name == "..") {

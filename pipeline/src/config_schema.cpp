@@ -160,7 +160,10 @@ const std::vector<KeyDescriptor>& table() {
        "Edges whose triangles' normals differ by more than this are ridges, kept with their corners.", ""},
       {"simplify", "min_quality", ValueType::kReal, "", 0.2, 0.01, 0.99, {},
        "Shape floor (4*sqrt(3)*area/sum of squared edges, 1 = equilateral) for new triangles, unless they "
-       "are no worse than the ones they replace.", ""},
+       "are no worse than the ones they replace. Not given in a config whose stages also remesh: 0.5, a better "
+       "support for the remesher (over 48 frog organ rows, rows with a computational-mesh triangle below 0.3 "
+       "14 -> 9 at the default 30 deg cone and 12 -> 6 at 20 deg, all rows at 95% unit edges or more, for "
+       "10-30% more geometric-mesh triangles); give 0.2 there to keep the geometric mesh smallest.", ""},
       {"simplify", "passes", ValueType::kInteger, "", std::int64_t{4}, 1, 100, {},
        "Rounds of collapses, flips and vertex relocation.", ""},
       // ----- metric ---------------------------------------------------------------------------

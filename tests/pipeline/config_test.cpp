@@ -34,6 +34,19 @@ TEST(Config, DefaultsFillEveryKey) {
   EXPECT_EQ(one.to_json()["smooth"]["iterations"], 50);
 }
 
+// The geometric mesh of a case that also remeshes gets the higher shape floor, unless the config
+// gives one; a case that only simplifies keeps the smallest geometric mesh's floor.
+TEST(Config, RemeshedGeometricMeshGetsTheHigherShapeFloor) {
+  const CaseConfig remeshed = parse("input: s.stl\nstages: [simplify, remesh]\n").cases[0];
+  EXPECT_DOUBLE_EQ(remeshed.get_real("simplify.min_quality"), 0.5);
+  EXPECT_FALSE(remeshed.is_set("simplify.min_quality"));
+  const CaseConfig given = parse("input: s.stl\nstages: [simplify, remesh]\nsimplify: {min_quality: 0.2}\n").cases[0];
+  EXPECT_DOUBLE_EQ(given.get_real("simplify.min_quality"), 0.2);
+  const CaseConfig geometric_only = parse("input: s.stl\nstages: [simplify]\n").cases[0];
+  EXPECT_DOUBLE_EQ(geometric_only.get_real("simplify.min_quality"), 0.2);
+  EXPECT_DOUBLE_EQ(simplify_options(remeshed).min_quality, 0.5);
+}
+
 TEST(Config, SectionsAndListsParse) {
   const Config config = parse(
       "input: a.nii\n"
