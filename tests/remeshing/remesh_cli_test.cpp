@@ -138,7 +138,8 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   testing::TemporaryDirectory folder;
   const CaseRun run = run_surface_to_remesh_case(folder, "brain", image,
                                                  "surface: {threshold: 80, largest_component: true}\n"
-                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001, anisotropic: " +
+                                                 "simplify: {hausdorff_relative: 0.001, min_quality: 0.2}\n"
+                                                 "remesh: {hausdorff_relative: 0.001, anisotropic: " +
                                                      std::string(anisotropic ? "true" : "false") + "}\n");
   ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
   const auto& stage = run.last_stage;
@@ -150,7 +151,10 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   // envelope (fourteenth session: 11 such splits, min quality 0.138 -> 0.229; then, on the
   // geometric mesh whose long edges are sampled at their own step, 5 splits and 0.089, a cap on
   // an 8.5 mm ridge chord between two corners; with the ridges also cut at their chord, 17 splits
-  // and 0.191). The worst triangle moves with the geometric mesh, so it is not asserted.
+  // and 0.191). The worst triangle moves with the geometric mesh, so it is not asserted. The
+  // geometric mesh is made at the simplifier's smallest floor (0.2), whose needles and caps these
+  // repairs are for: at the floor a remeshed case gets by default (0.5), the isotropic run needs
+  // neither (measured, seventeenth session).
   if (!anisotropic) {
     EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
     EXPECT_GT(stage["remeshing"]["chord_splits"].get<std::size_t>(), 0u);
@@ -168,14 +172,17 @@ INSTANTIATE_TEST_SUITE_P(Metrics, RealBrain, ::testing::Bool(),
 // it: the frog's liver (label 10, largest component) at 0.5%, with the defaults (corner proximity
 // on). Its ridges run in long chords between corners, where caps lean on a ridge and slivers lie
 // between two ridge lines: measured, 6 caps folded onto their ridge and 34 ridge lines merged,
-// min quality 0.045 (not asserted: issue 5's 0.3 is not met here), every promise kept.
+// min quality 0.045 (not asserted: issue 5's 0.3 is not met here), every promise kept. The
+// geometric mesh is made at the simplifier's smallest floor (0.2), whose caps these repairs are
+// for (seventeenth session: min quality 0.304); at the floor a remeshed case gets by default (0.5)
+// no cap is left to fold, and the minimum is 0.401.
 TEST(RemeshStage, LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged) {
   const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
   const CaseRun run = run_surface_to_remesh_case(folder, "liver", image,
                                                  "surface: {labels: [10], largest_component: true}\n"
-                                                 "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
+                                                 "simplify: {hausdorff_relative: 0.005, min_quality: 0.2}\nremesh: {hausdorff_relative: 0.005}\n");
   ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
   const auto& stage = run.last_stage;
   expect_remesh_promises_kept(stage);
@@ -190,13 +197,14 @@ TEST(RemeshStage, LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged) {
 // Corner proximity is on by default; where the points it adds on the smooth support grow a label's
 // area past the stage's 1% bound (the frog's label 4 at 0.5%: +1.57% against the chordal geometric
 // mesh), the stage meshes again without it, says so and keeps its promises. Measured: 653k
-// triangles at 91.9% unit edges refused, then 392k at 79.8% kept; about 2.5 minutes in all.
+// triangles at 91.9% unit edges refused, then 392k at 79.8% kept; about 2.5 minutes in all. The
+// geometric mesh is made at the simplifier's smallest floor (0.2), where the label grows.
 TEST(RemeshStage, FrogFallsBackWithoutCornerProximityWhenALabelAreaGrows) {
   const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
   const CaseRun run =
-      run_surface_to_remesh_case(folder, "frog", image, "simplify: {hausdorff_relative: 0.005}\nremesh: {hausdorff_relative: 0.005}\n");
+      run_surface_to_remesh_case(folder, "frog", image, "simplify: {hausdorff_relative: 0.005, min_quality: 0.2}\nremesh: {hausdorff_relative: 0.005}\n");
   ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
   EXPECT_NE(run.result.output.find("meshing again without corner proximity"), std::string::npos) << run.result.output;
   const auto& stage = run.last_stage;
