@@ -153,8 +153,8 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   // an 8.5 mm ridge chord between two corners; with the ridges also cut at their chord, 17 splits
   // and 0.191). The worst triangle moves with the geometric mesh, so it is not asserted. The
   // geometric mesh is made at the simplifier's smallest floor (0.2), whose needles and caps these
-  // repairs are for: at the floor a remeshed case gets by default (0.5), the isotropic run needs
-  // neither (measured, seventeenth session).
+  // repairs are for: at the floor a remeshed case gets by default (0.5), the isotropic run made no
+  // double cap fold (measured, seventeenth session).
   if (!anisotropic) {
     EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
     EXPECT_GT(stage["remeshing"]["chord_splits"].get<std::size_t>(), 0u);

@@ -158,21 +158,21 @@ double ray_hit(const Vector3& origin, const Vector3& direction, const Vector3& a
   return t > 0.0 ? t : kInfinity;
 }
 
-// How far each free vertex may move inward (SmoothingOptions::min_thickness_fraction): its unit
-// outward normal at the input position and the largest inward motion allowed, infinity where the
-// far side of the surface is not found within the search distance (or the vertex is not free).
-struct ThicknessBound {
-  std::vector<Vector3> outward;
-  std::vector<double> max_inward;
-  std::size_t bounded_vertex_count = 0;  // vertices with a finite bound
+// A vertex that SmoothingOptions::min_thickness_fraction bounds: its unit outward normal at the
+// input position and the farthest it may move inward along it. Only vertices whose far side was
+// found within the search distance get one (1.5% of the frog's, all labels), so the bound is
+// applied to them alone after each λ|μ pair.
+struct ThicknessLimit {
+  std::uint32_t vertex;
+  Vector3 outward;
+  double max_inward;
+  bool held = false;  // the bound has moved it back at least once
 };
 
-ThicknessBound measure_thickness_bound(const SurfaceMesh& mesh, const VertexMotion& motion, double fraction) {
+std::vector<ThicknessLimit> measure_thickness_limits(const SurfaceMesh& mesh, const VertexMotion& motion, double fraction) {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   const std::uint32_t vertex_slots = mesh.vertex_slot_count();
-  ThicknessBound bound;
-  bound.outward.assign(vertex_slots, Vector3{});
-  bound.max_inward.assign(vertex_slots, kInfinity);
+  std::vector<Vector3> outward(vertex_slots, Vector3{});
   double edge_length_sum = 0.0;
   std::size_t edge_count = 0;
   for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
@@ -180,13 +180,12 @@ ThicknessBound measure_thickness_bound(const SurfaceMesh& mesh, const VertexMoti
     const auto v = mesh.triangle(TriangleId(t));
     const Vector3 &a = mesh.position(VertexId(v[0])), &b = mesh.position(VertexId(v[1])), &c = mesh.position(VertexId(v[2]));
     const Vector3 area_normal = cross(b - a, c - a);  // twice the area, so the sum is area-weighted
-    for (std::uint32_t w : v) bound.outward[w] += area_normal;
+    for (std::uint32_t w : v) outward[w] += area_normal;
     edge_length_sum += distance(a, b) + distance(b, c) + distance(c, a);
     edge_count += 3;
   }
-  if (edge_count == 0) return bound;
-  const double mean_edge = edge_length_sum / static_cast<double>(edge_count);
-  if (!(mean_edge > 0.0)) return bound;
+  const double mean_edge = edge_count > 0 ? edge_length_sum / static_cast<double>(edge_count) : 0.0;
+  if (!(mean_edge > 0.0)) return {};
   // Eight mean edge lengths: the filter moves a vertex of a marching-cubes surface by about one
   // voxel at most (1.23 mm on the frog's label 13, 1 mm voxels), so with the default fraction the
   // bound can only hold a vertex whose thickness is below four times that.
@@ -198,18 +197,16 @@ ThicknessBound measure_thickness_bound(const SurfaceMesh& mesh, const VertexMoti
     const auto v = mesh.triangle(TriangleId(t));
     grid.insert(t, mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2])));
   }
-  const double kept_side = 0.5 * (1.0 - fraction);
-  // The grid is only read from here on: the queries run in parallel.
+  // The thickness behind each free vertex, infinity where no far side is found. The grid is only
+  // read from here on: the queries run in parallel.
+  std::vector<double> thickness(vertex_slots, kInfinity);
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, vertex_slots, 1024), [&](const tbb::blocked_range<std::uint32_t>& range) {
     for (std::uint32_t v = range.begin(); v != range.end(); ++v) {
-      const double length = norm(bound.outward[v]);
-      if (motion.motion[v] != Motion::kFree || !(length > 0.0)) {
-        bound.outward[v] = Vector3{};
-        continue;
-      }
-      bound.outward[v] = bound.outward[v] / length;
+      const double length = norm(outward[v]);
+      if (motion.motion[v] != Motion::kFree || !(length > 0.0)) continue;
+      outward[v] = outward[v] / length;
       const Vector3 origin = mesh.position(VertexId(v));
-      const Vector3 inward = -1.0 * bound.outward[v];
+      const Vector3 inward = -outward[v];
       double nearest = kInfinity;
       // Along the ray a cell at a time, nearest first: the first stretch with a hit ends the search.
       for (double start = 0.0; start < search && !(nearest <= start); start += cell) {
@@ -222,26 +219,28 @@ ThicknessBound measure_thickness_bound(const SurfaceMesh& mesh, const VertexMoti
                                               mesh.position(VertexId(w[2]))));
         });
       }
-      if (nearest <= search) bound.max_inward[v] = kept_side * nearest;
+      if (nearest <= search) thickness[v] = nearest;
     }
   });
-  bound.bounded_vertex_count = static_cast<std::size_t>(
-      std::count_if(bound.max_inward.begin(), bound.max_inward.end(), [](double m) { return m < std::numeric_limits<double>::infinity(); }));
-  return bound;
+  const double kept_side = 0.5 * (1.0 - fraction);
+  std::vector<ThicknessLimit> limits;
+  for (std::uint32_t v = 0; v < vertex_slots; ++v) {
+    if (thickness[v] < kInfinity) limits.push_back({v, outward[v], kept_side * thickness[v]});
+  }
+  return limits;
 }
 
-// Puts each vertex that has moved inward farther than its bound back onto the bound, along its
-// input normal, and marks it in `held`.
-void hold_thickness(const ThicknessBound& bound, const std::vector<Vector3>& original, std::vector<Vector3>& positions,
-                    std::vector<std::uint8_t>& held) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t v = range.begin(); v != range.end(); ++v) {
-      const double limit = bound.max_inward[v];
-      if (!(limit < std::numeric_limits<double>::infinity())) continue;
-      const double inward = -dot(positions[v] - original[v], bound.outward[v]);
-      if (!(inward > limit)) continue;
-      positions[v] += (inward - limit) * bound.outward[v];
-      held[v] = 1;
+// Puts each bounded vertex that has moved inward farther than its limit back onto it, along its
+// input normal.
+void hold_thickness(std::vector<ThicknessLimit>& limits, const std::vector<Vector3>& original, std::vector<Vector3>& positions) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, limits.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      ThicknessLimit& limit = limits[i];
+      Vector3& position = positions[limit.vertex];
+      const double inward = -dot(position - original[limit.vertex], limit.outward);
+      if (!(inward > limit.max_inward)) continue;
+      position += (inward - limit.max_inward) * limit.outward;
+      limit.held = true;
     }
   });
 }
@@ -403,18 +402,17 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   std::vector<Vector3> current(mesh.positions().begin(), mesh.positions().end());
   const std::vector<Vector3> original = current;
   std::vector<Vector3> scratch(current.size());
-  ThicknessBound thickness;
-  std::vector<std::uint8_t> held;
+  std::vector<ThicknessLimit> thickness_limits;
   if (options.min_thickness_fraction > 0.0 && options.iterations > 0) {
-    thickness = measure_thickness_bound(mesh, motion, options.min_thickness_fraction);
-    held.assign(current.size(), 0);
+    thickness_limits = measure_thickness_limits(mesh, motion, options.min_thickness_fraction);
   }
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     laplacian_step(rings, motion, options.weighting, options.lambda, current, scratch);
     laplacian_step(rings, motion, options.weighting, options.mu, scratch, current);
-    if (thickness.bounded_vertex_count > 0) hold_thickness(thickness, original, current, held);
+    hold_thickness(thickness_limits, original, current);
   }
-  report.thickness_held_vertex_count = static_cast<std::size_t>(std::count(held.begin(), held.end(), std::uint8_t{1}));
+  report.thickness_held_vertex_count = static_cast<std::size_t>(
+      std::count_if(thickness_limits.begin(), thickness_limits.end(), [](const ThicknessLimit& limit) { return limit.held; }));
   {
     std::vector<std::uint32_t> fan;
     for (int sweep = 0; sweep < options.tangential_iterations; ++sweep) {
