@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <spdlog/fmt/fmt.h>
 
 #include <filesystem>
 #include <fstream>
@@ -414,7 +415,13 @@ int main(int argc, char** argv) {
       smooth_flags.apply(config);
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(smooth_input);
-      const nlohmann::json report = run_smooth_stage(mesh, config, logger);
+      nlohmann::json report;
+      try {
+        report = run_smooth_stage(mesh, config, logger);
+      } catch (const StageFailure& failure) {
+        write_report_file(smooth_report, failure.report);
+        throw;
+      }
       write_surface(mesh, smooth_output);
       write_report_file(smooth_report, report);
       const auto& smoothing = report["smoothing"];
@@ -422,6 +429,14 @@ int main(int argc, char** argv) {
                 << smoothing["max_displacement_mm"] << " mm, roughness " << smoothing["roughness_before_deg"] << " -> "
                 << smoothing["roughness_after_deg"] << " deg, " << smoothing["thickness_held_vertex_count"]
                 << " vertices held by the thickness bound\n";
+      if (report.contains("thickness")) {
+        const auto& thickness = report["thickness"];
+        std::cout << smooth_output << ": thin parts (" << thickness["thin_vertices"] << " vertices) moved inward by at most "
+                  << fmt::format("{:.3f}", thickness["max_inward_ratio"].get<double>()) << " of their thickness (bound "
+                  << fmt::format("{:.3f}", thickness["bound"].get<double>()) << "); thinnest "
+                  << fmt::format("{:.3f} -> {:.3f}", thickness["thinnest_before_mm"].get<double>(), thickness["thinnest_after_mm"].get<double>())
+                  << " mm\n";
+      }
       return 0;
     }
     if (*simplify_command) {

@@ -138,7 +138,9 @@ const std::vector<KeyDescriptor>& table() {
        "thins a strand or sheet a voxel or two across (50 iterations took a 1 x 1.5 mm strand of the frog's "
        "label map to 0.15 x 0.2 mm). Each vertex may move inward by at most (1 - this) / 2 of its local "
        "thickness, the distance along its inward normal to the far side of the input surface (looked for up "
-       "to 8 mean edge lengths; thicker parts are never held). 0 turns the bound off.", ""},
+       "to 8 mean edge lengths; thicker parts are never held), after the filter and the tangential sweeps alike. "
+       "The report's thickness block measures it apart from the smoothing, and a vertex past the bound fails the "
+       "stage. 0 turns the bound off.", ""},
       {"smooth", "preserve_ridges", ValueType::kBool, "", false, 0, 0, {},
        "Detect ridges first and let ridge vertices move only along them. Off by default: on raw voxel "
        "surfaces every staircase step looks like a ridge.", ""},

@@ -194,6 +194,19 @@ nlohmann::json to_json(const HausdorffReport& r) {
           {"seconds", r.seconds}};
 }
 
+nlohmann::json to_json(const ThicknessReport& r) {
+  return {{"search_mm", r.search_mm},
+          {"bound", r.bound},
+          {"thin_vertices", r.thin_vertex_count},
+          {"max_inward_ratio", r.max_inward_ratio},
+          {"vertices_over_bound", r.vertices_over_bound},
+          {"worst_point_mm", {r.worst_point.x, r.worst_point.y, r.worst_point.z}},
+          {"first_percentile_width_ratio", r.first_percentile_width_ratio},
+          {"thinnest_before_mm", r.thinnest_before_mm},
+          {"thinnest_after_mm", r.thinnest_after_mm},
+          {"seconds", r.seconds}};
+}
+
 nlohmann::json surface_checks_json(const SurfaceMesh& mesh) {
   nlohmann::json json = to_json(check_surface(mesh));
   json["quality"] = to_json(measure_triangle_quality(mesh));

@@ -192,8 +192,22 @@ nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, 
   if (config.get_bool("smooth.preserve_ridges")) {
     json["features"] = to_json(detect_features(surface, {.ridge_angle_deg = config.get_real("smooth.ridge_angle_deg")}));
   }
-  json["smoothing"] = to_json(smooth_taubin(surface, smoothing_options(config), logger));
+  const SmoothingOptions options = smoothing_options(config);
+  const SurfaceMesh input = options.min_thickness_fraction > 0.0 ? surface : SurfaceMesh{};
+  json["smoothing"] = to_json(smooth_taubin(surface, options, logger));
   json["checks"] = surface_checks_json(surface);
+  // The thickness bound, measured apart from it: how far each vertex of a thin part went in.
+  if (options.min_thickness_fraction > 0.0) {
+    const ThicknessReport thickness = measure_thickness_kept(input, surface, {.fraction = options.min_thickness_fraction});
+    json["thickness"] = to_json(thickness);
+    json["promises_kept"] = thickness.vertices_over_bound == 0;
+    if (thickness.vertices_over_bound > 0) {
+      throw StageFailure("smooth: " + std::to_string(thickness.vertices_over_bound) + " vertices of thin parts moved inward by more than " +
+                             std::to_string(thickness.bound) + " of their thickness (at most " +
+                             std::to_string(thickness.max_inward_ratio) + ")",
+                         json);
+    }
+  }
   return json;
 }
 
@@ -737,7 +751,13 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         }
       } else if (stage == "smooth") {
         if (!have_surface) throw Error("stage 'smooth' needs a surface");
-        stage_json.update(run_smooth_stage(surface, config, logger));
+        try {
+          stage_json.update(run_smooth_stage(surface, config, logger));
+        } catch (const StageFailure& failure) {
+          stage_json.update(failure.report);
+          report["stages"].push_back(stage_json);
+          throw;
+        }
         if (have_image) {
           const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, inside);
           stage_json["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm}};

@@ -1,6 +1,8 @@
 // Tests of config parsing: defaults, batches, and errors that name the file, line and key.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "anatomesh/core/error.h"
 #include "anatomesh/pipeline/config.h"
 #include "anatomesh/pipeline/runner.h"
@@ -45,6 +47,12 @@ TEST(Config, RemeshedGeometricMeshGetsTheHigherShapeFloor) {
   const CaseConfig geometric_only = parse("input: s.stl\nstages: [simplify]\n").cases[0];
   EXPECT_DOUBLE_EQ(geometric_only.get_real("simplify.min_quality"), 0.2);
   EXPECT_DOUBLE_EQ(simplify_options(remeshed).min_quality, 0.5);
+  // The key's help (docs/config.md, --help) states the floor the config gets; the two are written
+  // in different files.
+  std::ostringstream floor;
+  floor << remeshed.get_real("simplify.min_quality");
+  EXPECT_NE(find_key("simplify", "min_quality")->help.find("also remesh: " + floor.str() + ","), std::string_view::npos)
+      << find_key("simplify", "min_quality")->help;
 }
 
 TEST(Config, SectionsAndListsParse) {

@@ -36,7 +36,15 @@ TEST(Runner, SpherePhantomEndToEnd) {
   EXPECT_TRUE(surface["checks"]["outward"].get<bool>());
   EXPECT_EQ(surface["checks"]["euler_characteristic"], 2);
   EXPECT_LE(surface["label_boundary_distance"]["max_mm"].get<double>(), surface["label_boundary_distance"]["bound_mm"].get<double>());
-  EXPECT_LT(std::abs(report["stages"][2]["smoothing"]["volume_change_percent"].get<double>()), 1.0);
+  const auto& smooth = report["stages"][2];
+  EXPECT_LT(std::abs(smooth["smoothing"]["volume_change_percent"].get<double>()), 1.0);
+  // The thickness bound, measured apart from the smoothing: a sphere 14 mm across has no thin
+  // part within the reach of 8 mean edge lengths (7.8 mm).
+  EXPECT_TRUE(smooth["promises_kept"].get<bool>());
+  EXPECT_EQ(smooth["thickness"]["thin_vertices"].get<std::size_t>(), 0u);
+  EXPECT_GT(smooth["thickness"]["search_mm"].get<double>(), 6.0);
+  EXPECT_LT(smooth["thickness"]["search_mm"].get<double>(), 10.0);
+  EXPECT_EQ(smooth["thickness"]["vertices_over_bound"].get<std::size_t>(), 0u);
   const auto& simplify = report["stages"][3];
   EXPECT_EQ(simplify["stage"], "simplify");
   EXPECT_TRUE(simplify["promises_kept"].get<bool>());

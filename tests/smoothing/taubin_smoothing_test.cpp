@@ -8,6 +8,7 @@
 #include "anatomesh/extraction/extract_surface.h"
 #include "anatomesh/image_io/image_io.h"
 #include "anatomesh/verification/self_intersection.h"
+#include "anatomesh/verification/thickness.h"
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "test_support.h"
 
@@ -165,6 +166,29 @@ TEST(TaubinSmoothing, ThinStrandKeepsHalfItsWidth) {
   EXPECT_LT(report.roughness_after_deg, report.roughness_before_deg);
   EXPECT_THROW(smooth_taubin(bounded, {.min_thickness_fraction = -0.1}), Error);
   EXPECT_THROW(smooth_taubin(bounded, {.min_thickness_fraction = 0.95}), Error);
+}
+
+// The bound as the independent check measures it (CGAL's rays, not the smoothing's grid): no
+// vertex of a thin part ends more than a quarter of its thickness in, after the tangential
+// sweeps too. Before those sweeps were held to the bound, they took 23 vertices of the rod past
+// it, up to 0.50 of their thickness in (and a vertex of the MNI brain 1.05), measured by this
+// check.
+TEST(TaubinSmoothing, TheIndependentCheckFindsTheThicknessBoundKept) {
+  const SurfaceMesh input = extract_surface(block_with_rod(), {.threshold = 0.5});
+  SurfaceMesh bounded = input;
+  smooth_taubin(bounded, {});
+  const ThicknessReport kept = measure_thickness_kept(input, bounded, {.fraction = 0.5});
+  EXPECT_GT(kept.thin_vertex_count, 0u);
+  EXPECT_EQ(kept.vertices_over_bound, 0u);
+  EXPECT_LE(kept.max_inward_ratio, 0.25 + 1e-9);
+  EXPECT_GT(kept.max_inward_ratio, 0.2) << "the rod no longer reaches the bound";
+
+  SurfaceMesh unbounded = input;
+  smooth_taubin(unbounded, {.min_thickness_fraction = 0.0});
+  const ThicknessReport broken = measure_thickness_kept(input, unbounded, {.fraction = 0.5});
+  EXPECT_GT(broken.vertices_over_bound, 0u);
+  EXPECT_GT(broken.max_inward_ratio, 0.3);
+  EXPECT_LT(broken.thinnest_after_mm, kept.thinnest_after_mm);
 }
 
 TEST(TaubinSmoothing, EnclosedVolumeOfCube) {

@@ -161,13 +161,31 @@ double ray_hit(const Vector3& origin, const Vector3& direction, const Vector3& a
 // A vertex that SmoothingOptions::min_thickness_fraction bounds: its unit outward normal at the
 // input position and the farthest it may move inward along it. Only vertices whose far side was
 // found within the search distance get one (1.5% of the frog's, all labels), so the bound is
-// applied to them alone after each λ|μ pair.
+// applied to them alone after each λ|μ pair and in the tangential sweeps.
+constexpr std::uint32_t kNoLimit = 0xffffffffu;
+
 struct ThicknessLimit {
   std::uint32_t vertex;
   Vector3 outward;
   double max_inward;
+  bool along_line;    // slides along a feature line: held back along its own path, not the normal
   bool held = false;  // the bound has moved it back at least once
 };
+
+// The bound's correction of a vertex at `position` that started at `original`: none within the
+// limit. A free vertex loses only the excess along the input normal (its motion in the tangent
+// plane is kept); a line vertex gives back the fraction of its displacement that keeps it within
+// the limit, which leaves it on the path it slid along.
+bool hold_within(const ThicknessLimit& limit, const Vector3& original, Vector3& position) {
+  const double inward = -dot(position - original, limit.outward);
+  if (!(inward > limit.max_inward)) return false;
+  if (limit.along_line) {
+    position = original + (limit.max_inward / inward) * (position - original);
+  } else {
+    position += (inward - limit.max_inward) * limit.outward;
+  }
+  return true;
+}
 
 std::vector<ThicknessLimit> measure_thickness_limits(const SurfaceMesh& mesh, const VertexMotion& motion, double fraction) {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -203,7 +221,7 @@ std::vector<ThicknessLimit> measure_thickness_limits(const SurfaceMesh& mesh, co
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, vertex_slots, 1024), [&](const tbb::blocked_range<std::uint32_t>& range) {
     for (std::uint32_t v = range.begin(); v != range.end(); ++v) {
       const double length = norm(outward[v]);
-      if (motion.motion[v] != Motion::kFree || !(length > 0.0)) continue;
+      if (motion.motion[v] == Motion::kFixed || !(length > 0.0)) continue;
       outward[v] = outward[v] / length;
       const Vector3 origin = mesh.position(VertexId(v));
       const Vector3 inward = -outward[v];
@@ -225,22 +243,17 @@ std::vector<ThicknessLimit> measure_thickness_limits(const SurfaceMesh& mesh, co
   const double kept_side = 0.5 * (1.0 - fraction);
   std::vector<ThicknessLimit> limits;
   for (std::uint32_t v = 0; v < vertex_slots; ++v) {
-    if (thickness[v] < kInfinity) limits.push_back({v, outward[v], kept_side * thickness[v]});
+    if (thickness[v] < kInfinity) limits.push_back({v, outward[v], kept_side * thickness[v], motion.motion[v] == Motion::kAlongLine});
   }
   return limits;
 }
 
-// Puts each bounded vertex that has moved inward farther than its limit back onto it, along its
-// input normal.
+// Puts each bounded vertex that has moved inward farther than its limit back onto it.
 void hold_thickness(std::vector<ThicknessLimit>& limits, const std::vector<Vector3>& original, std::vector<Vector3>& positions) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, limits.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       ThicknessLimit& limit = limits[i];
-      Vector3& position = positions[limit.vertex];
-      const double inward = -dot(position - original[limit.vertex], limit.outward);
-      if (!(inward > limit.max_inward)) continue;
-      position += (inward - limit.max_inward) * limit.outward;
-      limit.held = true;
+      if (hold_within(limit, original[limit.vertex], positions[limit.vertex])) limit.held = true;
     }
   });
 }
@@ -249,9 +262,15 @@ void hold_thickness(std::vector<ThicknessLimit>& limits, const std::vector<Vecto
 // the guard below holds for the result): a free vertex moves `factor` of the way toward the
 // centroid of its ring within its tangent plane, when that raises the worst quality of its
 // triangles and turns none of their normals by more than 30°. Moving within the tangent plane
-// keeps the surface where it is to first order. Returns the number of vertices moved.
+// keeps the surface where it is to first order, but on a curved thin part many sweeps added up
+// to an inward motion past the thickness bound (the MNI brain: a vertex 1.05 of its thickness in,
+// measured by the independent check), so a bounded vertex's target is held within its limit
+// before the guard judges it (`limit_of`: each vertex's entry in `limits`, kNone for none).
+// Returns the number of vertices moved.
 std::size_t tangential_sweep(const SurfaceMesh& mesh, const Rings& rings, const VertexMotion& motion, double factor,
-                             std::vector<Vector3>& positions, std::vector<std::uint32_t>& fan) {
+                             const std::vector<Vector3>& original, std::vector<ThicknessLimit>& limits,
+                             const std::vector<std::uint32_t>& limit_of, std::vector<Vector3>& positions,
+                             std::vector<std::uint32_t>& fan) {
   constexpr double kCosMaximumTurn = 0.8660254037844386;  // cos 30°
   std::size_t moved = 0;
   for (std::uint32_t v = 0; v < positions.size(); ++v) {
@@ -269,7 +288,8 @@ std::size_t tangential_sweep(const SurfaceMesh& mesh, const Rings& rings, const 
     for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) centroid += positions[rings.neighbour[k]];
     centroid = centroid / static_cast<double>(rings.start[v + 1] - rings.start[v]);
     const Vector3 step = centroid - positions[v];
-    const Vector3 target = positions[v] + factor * (step - dot(step, normal) * normal);
+    Vector3 target = positions[v] + factor * (step - dot(step, normal) * normal);
+    const bool held = limit_of[v] != kNoLimit && hold_within(limits[limit_of[v]], original[v], target);
     double new_min = 1.0;
     bool turned = false;
     for (std::uint32_t t : fan) {
@@ -285,6 +305,7 @@ std::size_t tangential_sweep(const SurfaceMesh& mesh, const Rings& rings, const 
     }
     if (turned || !(new_min > old_min)) continue;
     positions[v] = target;
+    if (held) limits[limit_of[v]].held = true;
     ++moved;
   }
   return moved;
@@ -403,7 +424,7 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   const std::vector<Vector3> original = current;
   std::vector<Vector3> scratch(current.size());
   std::vector<ThicknessLimit> thickness_limits;
-  if (options.min_thickness_fraction > 0.0 && options.iterations > 0) {
+  if (options.min_thickness_fraction > 0.0 && (options.iterations > 0 || options.tangential_iterations > 0)) {
     thickness_limits = measure_thickness_limits(mesh, motion, options.min_thickness_fraction);
   }
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
@@ -411,16 +432,18 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
     laplacian_step(rings, motion, options.weighting, options.mu, scratch, current);
     hold_thickness(thickness_limits, original, current);
   }
-  report.thickness_held_vertex_count = static_cast<std::size_t>(
-      std::count_if(thickness_limits.begin(), thickness_limits.end(), [](const ThicknessLimit& limit) { return limit.held; }));
   {
     std::vector<std::uint32_t> fan;
+    std::vector<std::uint32_t> limit_of(options.tangential_iterations > 0 ? current.size() : 0, kNoLimit);
+    for (std::uint32_t i = 0; i < thickness_limits.size() && !limit_of.empty(); ++i) limit_of[thickness_limits[i].vertex] = i;
     for (int sweep = 0; sweep < options.tangential_iterations; ++sweep) {
-      const std::size_t moved = tangential_sweep(mesh, rings, motion, 0.5, current, fan);
+      const std::size_t moved = tangential_sweep(mesh, rings, motion, 0.5, original, thickness_limits, limit_of, current, fan);
       report.tangential_move_count += moved;
       if (moved == 0) break;
     }
   }
+  report.thickness_held_vertex_count = static_cast<std::size_t>(
+      std::count_if(thickness_limits.begin(), thickness_limits.end(), [](const ThicknessLimit& limit) { return limit.held; }));
   for (std::uint32_t v = 0; v < current.size(); ++v) {
     if (mesh.is_vertex_alive(VertexId(v))) mesh.set_position(VertexId(v), current[v]);
   }

@@ -13,6 +13,7 @@
 #include "anatomesh/mesh_io/volume_io.h"
 #include "anatomesh/verification/volume_boundary.h"
 #include "anatomesh/verification/surface_check.h"
+#include "anatomesh/verification/thickness.h"
 #include "anatomesh/volume/tetrahedralize.h"
 
 namespace anatomesh::pipeline {
@@ -29,6 +30,7 @@ nlohmann::json to_json(const OpenFoamReport& report);
 nlohmann::json to_json(const FeatureReport& report);
 nlohmann::json to_json(const SimplifyReport& report);
 nlohmann::json to_json(const HausdorffReport& report);
+nlohmann::json to_json(const ThicknessReport& report);
 // Closed/manifold/orientation checks plus triangle quality of a surface: the block every
 // surface-producing stage adds to its report.
 nlohmann::json surface_checks_json(const SurfaceMesh& mesh);

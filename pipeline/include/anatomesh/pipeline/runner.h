@@ -74,7 +74,9 @@ struct StageFailure : Error {
 void require_closed_outward(const nlohmann::json& checks, const std::string& stage);
 
 // The smooth and simplify stages with their independent checks, as the runner and the one-shot
-// subcommands both run them. The simplify stage throws StageFailure when a promise is broken.
+// subcommands both run them. Both throw StageFailure when a promise is broken (the smoothing's:
+// no vertex of a thin part moved inward past the thickness bound, measured by
+// measure_thickness_kept).
 nlohmann::json run_smooth_stage(SurfaceMesh& surface, const CaseConfig& config, const Logger& logger);
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger);
 // The volume stage, as the runner and the `volume` subcommand both run it: caps the open ends

@@ -43,10 +43,12 @@ struct SmoothingOptions {
   // 13: a strand of 1 x 1.5 mm became 0.15 x 0.2 mm, whose two sides no later stage meshes with
   // good triangles; a vessel that thin has lost most of its lumen). Each vertex's local thickness
   // is the distance from it along its inward normal to the far side of the input surface, looked
-  // for up to 8 mean edge lengths; after each λ|μ pair a vertex is held so that it has moved
-  // inward by at most (1 − min_thickness_fraction) / 2 of that thickness, so that a structure
-  // whose two sides both move in keeps at least this fraction of its width. Thicker parts (most
-  // of an organ) are never held. 0 turns the bound off; at most 0.9.
+  // for up to 8 mean edge lengths; after each λ|μ pair, and in each tangential sweep, a vertex is
+  // held so that it has moved inward by at most (1 − min_thickness_fraction) / 2 of that
+  // thickness, so that a structure whose two sides both move in keeps at least this fraction of
+  // its width. A free vertex gives back the excess along its input normal, a vertex sliding along
+  // a feature line the part of its slide that takes it past the limit. Thicker parts (most of an
+  // organ) are never held. 0 turns the bound off; at most 0.9.
   double min_thickness_fraction = 0.5;
 };
 
