@@ -15,6 +15,7 @@ add_library(anatomesh_mesh_io
   src/gmsh_io.cpp
   src/openfoam_io.cpp
   src/preflight_io.cpp
+  src/legacy_vtk_io.cpp
   src/vtk_io.cpp)
 target_include_directories(anatomesh_mesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(anatomesh_mesh_io

@@ -128,6 +128,46 @@ TEST(SurfaceIo, LegacyVtkPolygonsAreTriangulatedWithTheirLabel) {
   EXPECT_EQ(mesh.label(TriangleId(2)), 9);
 }
 
+// VTK's legacy reader trusted the counts: a polygon list cut short crashed it (segmentation
+// fault), and a binary label array cut short was dropped, every label reading 0. Each of these
+// is now an error naming the file and the section.
+TEST(SurfaceIo, LegacyVtkWithCountsTheDataDoesNotHoldIsRefused) {
+  TemporaryDirectory folder;
+  const std::string header = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\n";
+  const std::string tetrahedron_points = "POINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n";
+  const struct {
+    const char* name;
+    std::string text;
+    std::vector<std::string> parts;
+  } cases[] = {
+      {"short_polygons.vtk", header + tetrahedron_points + "POLYGONS 4 16\n3 0 2 1\n3 0 1 3\n", {"short_polygons.vtk", "POLYGONS"}},
+      {"huge_points.vtk", header + "POINTS 300000000 float\n" + "0 0 0 1 0 0 0 1 0 0 0 1\n", {"huge_points.vtk", "POINTS", "300000000"}},
+      {"huge_polygons.vtk", header + tetrahedron_points + "POLYGONS 1 200000000\n3 0 1 2\n", {"huge_polygons.vtk", "POLYGONS"}},
+      {"bad_index.vtk", header + tetrahedron_points + "POLYGONS 1 4\n3 0 1 9\n", {"bad_index.vtk", "polygon 0", "point 9"}},
+      {"short_labels.vtk", header + tetrahedron_points + "POLYGONS 2 8\n3 0 2 1\n3 0 1 3\nCELL_DATA 2\nSCALARS label int 1\nLOOKUP_TABLE default\n7\n",
+       {"short_labels.vtk", "CELL_DATA SCALARS label"}},
+      {"not_polydata.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n", {"not_polydata.vtk", "POLYDATA"}},
+  };
+  for (const auto& bad : cases) {
+    write_text_file(folder / bad.name, bad.text);
+    const std::string message = error_message([&] { read_surface(folder / bad.name); });
+    for (const std::string& part : bad.parts) EXPECT_NE(message.find(part), std::string::npos) << bad.name << ": " << message;
+  }
+  // A binary file of our own writer, its label array cut in half.
+  const auto whole = folder / "whole.vtk";
+  write_surface(labelled_sphere_with_hole(), whole);
+  const SurfaceMesh read_back = read_surface(whole);
+  EXPECT_EQ(read_back.triangle_count(), labelled_sphere_with_hole().triangle_count());
+  std::string bytes = testing::read_text_file(whole);
+  const std::size_t labels = bytes.find("ModelFaceID");
+  ASSERT_NE(labels, std::string::npos);
+  bytes.resize(labels + 40);
+  write_text_file(folder / "cut.vtk", bytes);
+  const std::string message = error_message([&] { read_surface(folder / "cut.vtk"); });
+  EXPECT_NE(message.find("cut.vtk"), std::string::npos) << message;
+  EXPECT_NE(message.find("ModelFaceID"), std::string::npos) << message;
+}
+
 TEST(SurfaceIo, CorruptVtpFailsWithoutPrinting) {
   TemporaryDirectory folder;
   const auto path = folder / "cut.vtp";

@@ -84,6 +84,42 @@ TEST(Reconstruct, PoissonOnATorusScanIsClosedWithGenusOne) {
   EXPECT_LT(hausdorff(mesh, truth), 0.01 * truth.bounding_box_diagonal());
 }
 
+// Points spread evenly over a sphere of radius 10 (a Fibonacci lattice), with outward normals.
+PointCloud fibonacci_sphere(std::size_t count) {
+  PointCloud cloud;
+  cloud.source = "fibonacci.xyz";
+  for (std::size_t i = 0; i < count; ++i) {
+    const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(count);
+    const double r = std::sqrt(1.0 - z * z), angle = 2.399963 * static_cast<double>(i);
+    const Vector3 normal{r * std::cos(angle), r * std::sin(angle), z};
+    cloud.positions.push_back(10.0 * normal);
+    cloud.normals.push_back(normal);
+  }
+  return cloud;
+}
+
+// Where CGAL's surface mesher finds no level set, or only a scrap of one: on these clouds
+// CGAL's one-call Poisson function crashed (segmentation fault on an empty complex: 1000 points)
+// or returned a single triangle (100 points without normals). Each is now an error naming the
+// cloud; 3000 points are enough.
+TEST(Reconstruct, PoissonThatFindsNoClosedSurfaceIsAnErrorNotACrash) {
+  for (const std::size_t count : {100, 1000}) {
+    for (const bool with_normals : {true, false}) {
+      PointCloud cloud = fibonacci_sphere(count);
+      if (!with_normals) cloud.normals.clear();
+      const std::string message =
+          testing::error_message([&] { reconstruct_surface(cloud, {.method = ReconstructionMethod::kPoisson}); });
+      EXPECT_NE(message.find("fibonacci.xyz: "), std::string::npos) << count << " points: '" << message << "'";
+      EXPECT_TRUE(message.find("found no surface") != std::string::npos || message.find("not closed") != std::string::npos)
+          << count << " points: '" << message << "'";
+    }
+  }
+  ReconstructionReport report;
+  const SurfaceMesh mesh = reconstruct_surface(fibonacci_sphere(3000), {.method = ReconstructionMethod::kPoisson}, &report);
+  EXPECT_TRUE(report.closed);
+  EXPECT_TRUE(check_surface(mesh).closed);
+}
+
 // CGAL's default random generator is seeded from the clock; two runs a second apart used to give
 // different Poisson surfaces (the torus above measured 0.58-0.78 mm run to run).
 TEST(Reconstruct, SameCloudGivesTheSameSurfaceOnEveryRun) {

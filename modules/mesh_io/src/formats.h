@@ -31,6 +31,8 @@ TriangleSoup read_ply(const std::filesystem::path& path);
 TriangleSoup read_off(const std::filesystem::path& path);
 TriangleSoup read_medit_surface(const std::filesystem::path& path);
 TriangleSoup read_vtk_polydata(const std::filesystem::path& path, const std::string& label_array);
+// Legacy .vtk POLYDATA, read without VTK (legacy_vtk_io.cpp): every count is checked against the file.
+TriangleSoup read_legacy_vtk_polydata(const std::filesystem::path& path, const std::string& label_array);
 
 // Writers receive the final (temporary) path from write_file_atomically.
 void write_stl(const TriangleSoup& soup, const std::filesystem::path& path);

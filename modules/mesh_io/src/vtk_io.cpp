@@ -1,4 +1,5 @@
-// The only translation unit that sees VTK: polydata (.vtp, legacy .vtk) and unstructured grid
+// The only translation unit that sees VTK: polydata (.vtp; legacy .vtk writing, its reading is
+// legacy_vtk_io.cpp's) and unstructured grid
 // (.vtu) reading and writing, converted at from_vtk_polydata / to_vtk_polydata and friends.
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -10,7 +11,6 @@
 #include <vtkOutputWindow.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataReader.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
@@ -248,19 +248,7 @@ TriangleSoup read_vtk_polydata(const std::filesystem::path& path, const std::str
   require_file(path);
   const bool legacy = lower_extension(path) == ".vtk";
   const std::string head = file_head(path, 256);
-  if (legacy) {
-    if (head.rfind("# vtk DataFile", 0) != 0) fail(path, "not a legacy VTK file (no '# vtk DataFile' line)");
-    auto reader = vtkSmartPointer<vtkPolyDataReader>::New();
-    reader->SetFileName(path.string().c_str());
-    bool is_polydata = false;
-    {
-      const ScopedVtkMessages messages;  // IsFilePolyData reports a malformed header as an error
-      is_polydata = reader->IsFilePolyData() != 0;
-    }
-    if (!is_polydata) fail(path, "legacy VTK file does not hold POLYDATA");
-    run_reader(reader.Get(), path);
-    return from_vtk_polydata(reader->GetOutput(), label_array, path);
-  }
+  if (legacy) return read_legacy_vtk_polydata(path, label_array);
   if (head.find("<VTKFile") == std::string::npos && head.find("<?xml") == std::string::npos) {
     fail(path, "not a VTK XML file");
   }

@@ -170,7 +170,11 @@ SurfaceMesh reconstruct_surface(PointCloud cloud, const ReconstructionOptions& o
       soup = scale_space_reconstruction(points, options.scale_space_iterations, options.neighbors);
       break;
     case ReconstructionMethod::kPoisson:
-      soup = poisson_reconstruction(points, normals, report.average_spacing_mm, options.poisson_distance_spacing_factor);
+      try {
+        soup = poisson_reconstruction(points, normals, report.average_spacing_mm, options.poisson_distance_spacing_factor);
+      } catch (const Error& error) {
+        throw Error(source + ": " + error.what());
+      }
       break;
   }
   report.raw_triangles = soup.triangles.size();
@@ -197,6 +201,14 @@ SurfaceMesh reconstruct_surface(PointCloud cloud, const ReconstructionOptions& o
     if (!mesh.opposite(Corner(c)).valid()) ++boundary_edges;
   }
   report.closed = boundary_edges == 0;
+  // A Poisson surface is a level set, closed by construction; an open one (or a lone triangle)
+  // is what the mesher leaves of a level set it did not find (measured: a sphere of 25 points
+  // gave an open patch, one of 300 a single triangle far outside the cloud).
+  if (options.method == ReconstructionMethod::kPoisson && !report.closed) {
+    throw Error(source + ": the poisson reconstruction is not closed (" + std::to_string(boundary_edges) + " boundary edges in " +
+                std::to_string(report.triangles) + " triangles): the cloud is too sparse for its spacing, or its normals are not "
+                "oriented consistently");
+  }
   logger.info(source + ": " + report.method + " reconstruction: " + std::to_string(report.triangles) + " triangles from " +
               std::to_string(report.points_used) + " points, " + std::to_string(report.holes.size()) + " hole(s), " +
               std::to_string(report.holes_filled) + " filled");
