@@ -182,7 +182,8 @@ const std::vector<KeyDescriptor>& table() {
        kHSizeHelp, ""},
       {"metric", "size_file", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol of user sizes (type 1) or metric tensors (type 3), one per surface vertex in the surface's order, "
-       "intersected with the geometric metric. Relative to the config file.", ""},
+       "intersected with the geometric metric; sizes below h_min are raised to it (as MMG truncates a given metric). "
+       "Relative to the config file.", ""},
       {"metric", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
        "Gradation beta (MMG's hgrad): along every edge, sizes grow by at most a factor beta per unit length in "
        "the metric (h_B <= h_A + |AB| ln beta). 1 forces uniform sizes; a huge value leaves the field ungraded.", ""},
@@ -209,7 +210,7 @@ const std::vector<KeyDescriptor>& table() {
        kHSizeHelp, ""},
       {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input, intersected "
-       "with the geometric metric (MMG's -sol). Relative to the config file.", ""},
+       "with the geometric metric (MMG's -sol); sizes below h_min are raised to it. Relative to the config file.", ""},
       {"remesh", "line_tolerance", ValueType::kReal, "", 0.25, 0.01, 1.0, {},
        "Tolerance of the feature lines (ridges, open boundaries, label interfaces and cap rims) as a fraction of "
        "epsilon: each line vertex's size also comes from the line's own curvature at this tighter tolerance, so that "
@@ -247,7 +248,8 @@ const std::vector<KeyDescriptor>& table() {
       {"volume", "surface_metric", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol with the target size at every surface vertex (scalar sizes in mm, or metric tensors, whose "
        "smallest size is taken), in the surface's vertex order. Not given: the field of the metric stage when the "
-       "case runs one, else the mean length of each vertex's edges.", ""},
+       "case runs one, else the mean length of each vertex's edges. A size below a quarter of its vertex's shortest "
+       "edge is raised to that (the surface is kept, so nothing finer fits next to it; the report counts them).", ""},
       {"volume", "optimization_level", ValueType::kInteger, "", std::int64_t{2}, 0, 10, {},
        "TetGen -O: effort of its flip and smoothing optimisation against slivers (TetGen's default 2).", ""},
       {"volume", "repair_slivers", ValueType::kBool, "", true, 0, 0, {},

@@ -136,6 +136,7 @@ nlohmann::json to_json(const VolumeReport& r) {
                           {"surface_size_min_mm", r.surface_size_min_mm},
                           {"surface_size_mean_mm", r.surface_size_mean_mm},
                           {"surface_size_max_mm", r.surface_size_max_mm},
+                          {"surface_sizes_raised", r.surface_sizes_raised},
                           {"background_points", r.background_point_count},
                           {"graded_run_abort", r.graded_run_abort.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.graded_run_abort)},
                           {"bands_by_depth", bands}}},

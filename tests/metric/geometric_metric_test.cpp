@@ -250,6 +250,24 @@ TEST(GeometricMetric, UserSizesAreIntersected) {
   }
 }
 
+// A size file of 1e-6 mm made the remesher run without end: given sizes are held to h_min, in
+// every direction, as MMG truncates a given metric, and the report counts the vertices raised.
+TEST(GeometricMetric, GivenSizesAreHeldToHMin) {
+  SurfaceMesh sphere = testing::make_icosphere(3, 5.0);
+  for (const bool anisotropic : {false, true}) {
+    MetricOptions options{.hausdorff = 0.01, .h_min = 0.1, .h_max = 10.0, .anisotropic = anisotropic};
+    options.user_metric.assign(sphere.vertex_slot_count(), SymmetricMatrix3::isotropic(1e-6));
+    options.user_metric[0] = SymmetricMatrix3::isotropic(2.0);  // above h_min: kept as the geometric metric makes it
+    MetricReport report;
+    const MetricField field = compute_metric(sphere, options, &report);
+    EXPECT_EQ(report.h_min_raised_vertex_count, sphere.vertex_count() - 1);
+    for (std::uint32_t i = 0; i < sphere.vertex_slot_count(); ++i) {
+      EXPECT_GE(smallest_size(field.metrics[i]), 0.1 * (1 - 1e-9)) << "vertex " << i;
+    }
+    EXPECT_NEAR(report.size_min_mm, 0.1, 1e-9);
+  }
+}
+
 // A 10 x 10 x 0.5 mm slab: flat faces ask for h_max everywhere, but each of its eight corners is
 // 0.5 mm from another, and gets that size with the corner proximity on (h_max with it off).
 TEST(GeometricMetric, CloseCornersBoundTheirSizes) {

@@ -102,6 +102,14 @@ TEST(GradedVolume, SmallerSurfaceSizesGiveAFinerMesh) {
                         {"surface_sizes", "2 values"});
   sizes[7] = -1.0;
   testing::expect_error([&] { tetrahedralize_surface(sphere, {.surface_sizes = sizes}); }, {"vertex 7", "positive"});
+  // Sizes far below the surface's edges (a size file of 1e-6 mm kept TetGen refining until its
+  // timeout) are raised to a quarter of each vertex's shortest edge.
+  VolumeReport tiny;
+  tetrahedralize_surface(sphere, {.surface_sizes = std::vector<double>(sphere.vertex_slot_count(), 1e-6)}, &tiny);
+  EXPECT_EQ(tiny.surface_sizes_raised, sphere.vertex_count());
+  EXPECT_EQ(half.surface_sizes_raised, 0u);
+  EXPECT_GT(tiny.surface_size_min_mm, 0.2 * own.surface_size_min_mm);
+  EXPECT_LT(tiny.quality.tetrahedron_count, 100 * own.quality.tetrahedron_count);
 }
 
 // The done-when bounds on smooth surfaces: every tetrahedron has its dihedral angles >= 10

@@ -307,7 +307,19 @@ MetricField compute_metric(SurfaceMesh& mesh, const MetricOptions& options, Metr
         // An isotropic field stays isotropic: the smallest size of the intersection.
         metric = SymmetricMatrix3::isotropic(size_range(metric)[0]);
       }
+      // No size below h_min, in any direction (MMG's truncation of a given metric).
+      const double largest_eigenvalue = 1.0 / (report.h_min_mm * report.h_min_mm);
+      SymmetricEigen eigen = eigen_decomposition(metric);
+      if (eigen.values[2] > largest_eigenvalue * (1.0 + 1e-12)) {
+        for (double& value : eigen.values) value = std::min(value, largest_eigenvalue);
+        metric = compose_symmetric(eigen.values, eigen.vectors);
+        ++report.h_min_raised_vertex_count;
+      }
     }
+  }
+  if (report.h_min_raised_vertex_count > 0) {
+    logger.warning("metric: " + std::to_string(report.h_min_raised_vertex_count) + " vertices had a given size below h_min (" +
+                   number(report.h_min_mm) + " mm); raised to it");
   }
   if (options.line_hausdorff > 0.0) {
     for (std::uint32_t i = 0; i < mesh.vertex_slot_count(); ++i) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -76,6 +77,31 @@ void check_surface_sizes(const SurfaceMesh& surface, const std::vector<double>& 
                   "; sizes must be positive millimetres");
     }
   }
+}
+
+// Raises each size below a quarter of its vertex's shortest incident edge to that; returns how
+// many. The surface triangles are kept (-Y), so the tetrahedra next to them cannot be much finer
+// than they are: a smaller size only makes TetGen refine the interior toward it without end.
+std::size_t raise_sizes_to_the_surface(const SurfaceMesh& surface, std::vector<double>& sizes) {
+  std::vector<double> shortest(surface.vertex_slot_count(), std::numeric_limits<double>::infinity());
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (!surface.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = surface.triangle(TriangleId(t));
+    for (int i = 0; i < 3; ++i) {
+      const double length = distance(surface.position(VertexId(v[i])), surface.position(VertexId(v[(i + 1) % 3])));
+      shortest[v[i]] = std::min(shortest[v[i]], length);
+      shortest[v[(i + 1) % 3]] = std::min(shortest[v[(i + 1) % 3]], length);
+    }
+  }
+  std::size_t raised = 0;
+  for (std::uint32_t v = 0; v < sizes.size(); ++v) {
+    const double floor = 0.25 * shortest[v];
+    if (std::isfinite(floor) && sizes[v] < floor) {
+      sizes[v] = floor;
+      ++raised;
+    }
+  }
+  return raised;
 }
 
 // A number as TetGen's switch parser reads it: it accepts only digits and '.' after -q
@@ -352,8 +378,16 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
   // The size field needs interior points to carry it, which only quality refinement makes.
   const bool graded = options.gradation > 0.0 && options.quality > 0.0;
   if (options.gradation > 0.0 && !graded) logger.info("volume gradation ignored: quality refinement is off (quality 0)");
-  const std::vector<double> slot_sizes =
+  std::vector<double> slot_sizes =
       graded ? (options.surface_sizes.empty() ? mean_incident_edge_lengths(surface) : options.surface_sizes) : std::vector<double>{};
+  std::size_t sizes_raised = 0;
+  if (graded && !options.surface_sizes.empty()) {
+    sizes_raised = raise_sizes_to_the_surface(surface, slot_sizes);
+    if (sizes_raised > 0) {
+      logger.warning("volume: " + std::to_string(sizes_raised) +
+                     " surface sizes were below a quarter of their vertex's shortest edge; raised to it (the surface is kept as it is)");
+    }
+  }
 
   std::vector<std::uint32_t> triangle_ids;
   TetGenInput input = make_input(surface, triangle_ids, slot_sizes);
@@ -429,6 +463,7 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
   warn_about_unmet_bounds(quality, options, logger);
   if (report != nullptr) {
     report->tetgen_switches = switches;
+    report->surface_sizes_raised = sizes_raised;
     report->quality = quality;
     report->tetgen_seconds = tetgen_seconds;
     report->first_pass_seconds = first_pass_seconds;

@@ -96,8 +96,9 @@ struct MetricOptions {
   // (12,434 mm²) then grew 1.6%, over the remesh stage's 1% bound on label areas, which is
   // measured against the geometric mesh; the stage (run_remesh_stage) then meshes again without it.
   bool corner_proximity = false;
-  // A user metric per vertex slot (empty: none), intersected with the geometric metric;
-  // see user_metric_from_solution.
+  // A user metric per vertex slot (empty: none), intersected with the geometric metric; its
+  // sizes are held to h_min, as MMG truncates a given metric (a size file of 1e-6 mm made the
+  // remesher run without end); see user_metric_from_solution.
   std::vector<SymmetricMatrix3> user_metric;
   CurvatureOptions curvature;
 };
@@ -114,6 +115,7 @@ struct MetricReport {
   std::size_t fallback_estimate_count = 0;   // sides with too few points for the full jet
   std::size_t line_sized_vertex_count = 0;   // line vertices whose size the line's curvature reduced
   std::size_t proximity_sized_vertex_count = 0;  // corners whose size the nearest corner reduced
+  std::size_t h_min_raised_vertex_count = 0;     // vertices whose user or h_size metric went below h_min, raised to it
   // Measured on the final (graded) metric, from the eigenvalues of each vertex's tensor: the
   // smallest and largest size over all vertices (mm), the mean of each vertex's smallest size,
   // and the anisotropy ratio largest/smallest size of a vertex (1 for isotropic fields).

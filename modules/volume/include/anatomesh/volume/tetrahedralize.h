@@ -47,7 +47,8 @@ struct VolumeOptions {
   double gradation = 1.3;
   // Target edge length at every live surface vertex, mm, in slot order of the vertices (one
   // per vertex slot; dead slots ignored), e.g. from a surface metric.  Empty: the mean length
-  // of the edges at the vertex, which is what the surface mesh already realises.
+  // of the edges at the vertex, which is what the surface mesh already realises.  A size below
+  // a quarter of the vertex's shortest edge is raised to that (VolumeReport::surface_sizes_raised).
   std::vector<double> surface_sizes;
   // TetGen -O: the level of its mesh optimisation (edge/face flips, vertex smoothing that
   // removes slivers), 0 (none) to 10; TetGen's default is 2.
@@ -104,6 +105,10 @@ struct VolumeReport {
   // The size field (empty bands when gradation is 0).
   double gradation = 0.0;
   double surface_size_min_mm = 0.0, surface_size_mean_mm = 0.0, surface_size_max_mm = 0.0;
+  // Given surface sizes below a quarter of the vertex's shortest edge, raised to it: the surface
+  // is kept as it is, so nothing finer can be meshed next to it, and a size file of 1e-6 mm kept
+  // TetGen refining until its timeout.
+  std::size_t surface_sizes_raised = 0;
   std::size_t background_point_count = 0;   // points of the first run carrying the size field
   double first_pass_seconds = 0.0;          // TetGen's first run (part of tetgen_seconds)
   // When TetGen aborted in the sized second run: its message. The mesh then comes from a run with
