@@ -290,6 +290,24 @@ TEST(ReadImageErrors, TruncatedDataIsNamed) {
   expect_error([&] { read_image(folder / "short.mhd"); }, {"short.mhd"});
 }
 
+// ITK's NIfTI reader filled the voxels of a file cut short with zeros: the surface of the
+// phantom came out closed, with a flat face where the data ended. Cut plain or compressed, the
+// file is now refused with the byte counts.
+TEST(ReadImageErrors, TruncatedNiftiIsRefused) {
+  const TemporaryDirectory folder;
+  const Image image = make_test_image(rotated_flipped_direction(), /*fractional=*/true);
+  write_image(image, folder / "whole.nii");
+  const std::string bytes = testing::read_text_file(folder / "whole.nii");
+  write_text_file(folder / "cut.nii", bytes.substr(0, bytes.size() - 7));
+  expect_error([&] { read_image(folder / "cut.nii"); }, {"cut.nii", "shorter than its header says"});
+  // The same cut, compressed whole: the stream is sound, the data inside it short.
+  write_image(image, folder / "whole.nii.gz");
+  EXPECT_EQ(read_image(folder / "whole.nii.gz").values, read_image(folder / "whole.nii").values);
+  const std::string compressed = testing::read_text_file(folder / "whole.nii.gz");
+  write_text_file(folder / "cut.nii.gz", compressed.substr(0, compressed.size() / 2));
+  expect_error([&] { read_image(folder / "cut.nii.gz"); }, {"cut.nii.gz"});
+}
+
 TEST(ReadImageErrors, TwoDimensionalImage) {
   const TemporaryDirectory folder;
   write_text_file(folder / "slice.mha",

@@ -102,6 +102,9 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
     throw Error(name + ": cannot read the image header: " + itk_message(exception));
   }
   check_image_information(*io, name);
+  if (const std::string extension = image_extension(path); extension == ".nii" || extension == ".nii.gz") {
+    check_nifti_data_length(path, io->GetImageSizeInBytes(), name);
+  }
   auto reader = itk::ImageFileReader<FloatImage>::New();
   reader->SetImageIO(io);
   reader->SetFileName(path.string());

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -78,5 +79,9 @@ Image read_dicom_folder(const std::filesystem::path& folder);
 // us and checked to be complete; nullopt when the file is not compressed or not a case handled
 // here (then ITK's voxels are used). Throws Error on incomplete or corrupt compressed data.
 std::optional<std::vector<float>> read_compressed_meta_voxels(const std::filesystem::path& header_path, std::size_t voxel_count);
+
+// Throws Error naming `name` when the single-file NIfTI (.nii or .nii.gz) at `path` holds fewer
+// than `data_bytes` bytes of voxel data after its vox_offset, or its compressed stream is corrupt.
+void check_nifti_data_length(const std::filesystem::path& path, std::uint64_t data_bytes, const std::string& name);
 
 }  // namespace anatomesh::image_io_detail
