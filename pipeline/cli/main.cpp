@@ -1,16 +1,20 @@
 // The anatomesh command line: `run` for configs and batches, one-shot subcommands per stage whose
 // flags are generated from the configuration table, `info`, and `config-docs`.
 #include <CLI/CLI.hpp>
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
-#include <spdlog/fmt/fmt.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
+#include <string_view>
+#include <vector>
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
@@ -150,28 +154,55 @@ int run_command(const std::optional<std::string>& config_path, const std::option
   return batch.failure_count() == 0 ? 0 : 1;
 }
 
+// What a file's extension may hold, for `info`: .vtk and .mesh are ambiguous, so both readers
+// are tried; any other extension names one kind, whose reader's error is the one reported.
+struct InfoKinds {
+  bool surface = false, volume = false, image = false;
+};
+
+InfoKinds info_kinds(const std::filesystem::path& file) {
+  std::string name = file.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const auto ends_with = [&](std::string_view suffix) { return name.size() >= suffix.size() && name.ends_with(suffix); };
+  if (std::filesystem::is_directory(file)) return {.image = true};  // a DICOM series
+  if (ends_with(".vtk")) return {.surface = true, .image = true};
+  if (ends_with(".mesh") || ends_with(".meshb")) return {.surface = true, .volume = true};
+  if (ends_with(".vtu") || ends_with(".msh")) return {.volume = true};
+  for (const char* extension : {".stl", ".obj", ".ply", ".off", ".vtp"}) {
+    if (ends_with(extension)) return {.surface = true};
+  }
+  for (const char* extension : {".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr"}) {
+    if (ends_with(extension)) return {.image = true};
+  }
+  return {.surface = true, .volume = true, .image = true};
+}
+
 int info_command(const std::string& path) {
   const std::filesystem::path file(path);
   if (!std::filesystem::exists(file)) throw Error(path + ": not found");
+  const InfoKinds kinds = info_kinds(file);
   nlohmann::json info;
-  std::string error_as_surface;
-  try {
-    const SurfaceMesh mesh = read_surface(file);
-    const auto box = mesh.bounding_box();
-    info = {{"file", path}, {"kind", "surface"}, {"checks", surface_checks_json(mesh)},
-            {"bounding_box_mm", {{box[0].x, box[0].y, box[0].z}, {box[1].x, box[1].y, box[1].z}}},
-            {"unreferenced_vertices_dropped", mesh.dropped_vertex_count()}};
-  } catch (const Error& error) {
-    error_as_surface = error.what();
+  std::vector<std::string> errors;
+  if (kinds.surface) {
+    try {
+      const SurfaceMesh mesh = read_surface(file);
+      const auto box = mesh.bounding_box();
+      info = {{"file", path}, {"kind", "surface"}, {"checks", surface_checks_json(mesh)},
+              {"bounding_box_mm", {{box[0].x, box[0].y, box[0].z}, {box[1].x, box[1].y, box[1].z}}},
+              {"unreferenced_vertices_dropped", mesh.dropped_vertex_count()}};
+    } catch (const Error& error) {
+      errors.push_back(error.what());
+    }
   }
-  if (info.is_null()) {
+  if (info.is_null() && kinds.volume) {
     try {
       const TetMesh volume = read_volume(file);
       info = {{"file", path}, {"kind", "volume"}, {"quality", to_json(measure_tet_quality(volume))}, {"valid", volume.validate().empty()}};
-    } catch (const Error&) {
+    } catch (const Error& error) {
+      errors.push_back(error.what());
     }
   }
-  if (info.is_null()) {
+  if (info.is_null() && kinds.image) {
     try {
       const Image image = read_image(file);
       float low = image.values.empty() ? 0.0f : image.values[0];
@@ -186,8 +217,14 @@ int info_command(const std::string& path) {
               {"origin_mm", {image.origin.x, image.origin.y, image.origin.z}}, {"direction", image.direction},
               {"far_corner_mm", {far.x, far.y, far.z}}, {"value_range", {low, high}}};
     } catch (const Error& error) {
-      throw Error(path + ": not a readable surface, volume mesh or image (" + error_as_surface + "; " + error.what() + ")");
+      errors.push_back(error.what());
     }
+  }
+  if (info.is_null()) {
+    if (errors.size() == 1) throw Error(errors.front());
+    std::string joined;
+    for (const std::string& error : errors) joined += (joined.empty() ? "" : "; ") + error;
+    throw Error(path + ": not a readable surface, volume mesh or image (" + joined + ")");
   }
   std::cout << info.dump(2) << "\n";
   return 0;

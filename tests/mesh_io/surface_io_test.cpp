@@ -168,6 +168,30 @@ TEST(SurfaceIo, LegacyVtkWithCountsTheDataDoesNotHoldIsRefused) {
   EXPECT_NE(message.find("ModelFaceID"), std::string::npos) << message;
 }
 
+// A header's count is checked against the bytes that follow before anything is allocated: a PLY
+// claiming 300 million vertices in 200 bytes made the reader take 7 GB and 16 s before it failed.
+TEST(SurfaceIo, HeaderCountsTheFileCannotHoldAreRefusedAtOnce) {
+  TemporaryDirectory folder;
+  const struct {
+    const char* name;
+    std::string text;
+  } cases[] = {
+      {"huge.ply", "ply\nformat ascii 1.0\nelement vertex 300000000\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n"},
+      {"huge_binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement face 4000000000\nproperty list uchar int vertex_indices\nend_header\n" +
+                              std::string(36, '\0')},
+      {"huge.off", "OFF\n4000000000 2000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4000000000\n0 0 0 0\n1 0 0 0\n0 1 0 0\nEnd\n"},
+  };
+  for (const auto& bad : cases) {
+    write_text_file(folder / bad.name, bad.text);
+    const std::string message = error_message([&] { read_surface(folder / bad.name); });
+    EXPECT_NE(message.find(bad.name), std::string::npos) << message;
+    EXPECT_NE(message.find("the header claims"), std::string::npos) << bad.name << ": " << message;
+  }
+}
+
 TEST(SurfaceIo, CorruptVtpFailsWithoutPrinting) {
   TemporaryDirectory folder;
   const auto path = folder / "cut.vtp";

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <new>
 #include <optional>
 #include <string>
 
@@ -192,20 +193,25 @@ void write_with_itk(const Image& image, const fs::path& path, itk::ImageIOBase* 
 }  // namespace
 
 Image read_image(const fs::path& path) {
-  const QuietItk quiet;
-  const std::string name = path.string();
-  std::error_code error;
-  if (!fs::exists(path, error)) throw Error(name + ": file not found");
-  Image image;
-  if (fs::is_directory(path, error)) {
-    image = read_dicom_folder(path);
-  } else if (image_extension(path) == ".vtk") {
-    image = read_legacy_vtk(path);
-  } else {
-    image = read_with_itk(path, quiet);
+  try {
+    const QuietItk quiet;
+    const std::string name = path.string();
+    std::error_code error;
+    if (!fs::exists(path, error)) throw Error(name + ": file not found");
+    Image image;
+    if (fs::is_directory(path, error)) {
+      image = read_dicom_folder(path);
+    } else if (image_extension(path) == ".vtk") {
+      image = read_legacy_vtk(path);
+    } else {
+      image = read_with_itk(path, quiet);
+    }
+    check_read_image(image, name);
+    return image;
+  } catch (const std::bad_alloc&) {
+    // A header's counts that the contents do not hold, caught where the file is known.
+    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
   }
-  check_read_image(image, name);
-  return image;
 }
 
 void write_image(const Image& image, const fs::path& path, const std::string& pixel_type) {

@@ -2,6 +2,7 @@
 // section skipped) and .sol (SolAtVertices, scalar or symmetric tensor), as read by MMG.
 #include <cctype>
 #include <cstdint>
+#include <new>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "anatomesh/mesh_io/solution_io.h"
@@ -26,6 +27,8 @@ std::string_view skip_section(TextScanner& scanner) {
 std::size_t read_count(TextScanner& scanner, std::string_view section) {
   const std::int64_t count = scanner.next_integer(std::string(section) + " count");
   if (count < 0) scanner.fail_at_line("negative " + std::string(section) + " count");
+  // Every entry takes at least a number and a separator.
+  require_count_fits(static_cast<std::uint64_t>(count), 2, scanner.text_size(), scanner.source(), std::string(section) + " entries");
   return static_cast<std::size_t>(count);
 }
 
@@ -180,60 +183,65 @@ namespace anatomesh {
 using namespace mesh_io_detail;
 
 VertexSolution read_medit_solution(const std::filesystem::path& path) {
-  const std::string bytes = read_whole_file(path);
-  TextScanner scanner(bytes, path, '#');
-  VertexSolution solution;
-  bool found = false;
-  bool seen_version = false;
-  std::string_view token = scanner.next_token();
-  while (!token.empty()) {
-    if (!is_keyword(token)) scanner.fail_at_line("expected a section keyword, found '" + std::string(token.substr(0, 40)) + "'");
-    if (token == "End") break;
-    if (token == "MeshVersionFormatted") {
-      seen_version = true;
-      scanner.next_integer("MeshVersionFormatted");
-    } else if (token == "Dimension") {
-      check_dimension(scanner);
-    } else if (token == "SolAtVertices") {
-      if (found) scanner.fail_at_line("a second SolAtVertices section");
-      found = true;
-      const std::size_t count = read_count(scanner, token);
-      const std::int64_t fields = scanner.next_integer("number of solution fields");
-      if (fields != 1) {
-        scanner.fail_at_line("SolAtVertices with " + std::to_string(fields) + " fields; only one field is supported");
-      }
-      const std::int64_t type = scanner.next_integer("solution type");
-      if (type == 1) {
-        solution.kind = VertexSolution::Kind::kScalar;
-        solution.scalars.reserve(count);
-        for (std::size_t v = 0; v < count; ++v) solution.scalars.push_back(scanner.next_double("scalar value"));
-      } else if (type == 3) {
-        solution.kind = VertexSolution::Kind::kTensor;
-        solution.tensors.reserve(count);
-        for (std::size_t v = 0; v < count; ++v) {
-          SymmetricMatrix3 m;
-          // File order m11 m12 m22 m13 m23 m33 (see solution_io.h).
-          m.xx = scanner.next_double("tensor m11");
-          m.xy = scanner.next_double("tensor m12");
-          m.yy = scanner.next_double("tensor m22");
-          m.xz = scanner.next_double("tensor m13");
-          m.yz = scanner.next_double("tensor m23");
-          m.zz = scanner.next_double("tensor m33");
-          solution.tensors.push_back(m);
+  try {
+    const std::string bytes = read_whole_file(path);
+    TextScanner scanner(bytes, path, '#');
+    VertexSolution solution;
+    bool found = false;
+    bool seen_version = false;
+    std::string_view token = scanner.next_token();
+    while (!token.empty()) {
+      if (!is_keyword(token)) scanner.fail_at_line("expected a section keyword, found '" + std::string(token.substr(0, 40)) + "'");
+      if (token == "End") break;
+      if (token == "MeshVersionFormatted") {
+        seen_version = true;
+        scanner.next_integer("MeshVersionFormatted");
+      } else if (token == "Dimension") {
+        check_dimension(scanner);
+      } else if (token == "SolAtVertices") {
+        if (found) scanner.fail_at_line("a second SolAtVertices section");
+        found = true;
+        const std::size_t count = read_count(scanner, token);
+        const std::int64_t fields = scanner.next_integer("number of solution fields");
+        if (fields != 1) {
+          scanner.fail_at_line("SolAtVertices with " + std::to_string(fields) + " fields; only one field is supported");
+        }
+        const std::int64_t type = scanner.next_integer("solution type");
+        if (type == 1) {
+          solution.kind = VertexSolution::Kind::kScalar;
+          solution.scalars.reserve(count);
+          for (std::size_t v = 0; v < count; ++v) solution.scalars.push_back(scanner.next_double("scalar value"));
+        } else if (type == 3) {
+          solution.kind = VertexSolution::Kind::kTensor;
+          solution.tensors.reserve(count);
+          for (std::size_t v = 0; v < count; ++v) {
+            SymmetricMatrix3 m;
+            // File order m11 m12 m22 m13 m23 m33 (see solution_io.h).
+            m.xx = scanner.next_double("tensor m11");
+            m.xy = scanner.next_double("tensor m12");
+            m.yy = scanner.next_double("tensor m22");
+            m.xz = scanner.next_double("tensor m13");
+            m.yz = scanner.next_double("tensor m23");
+            m.zz = scanner.next_double("tensor m33");
+            solution.tensors.push_back(m);
+          }
+        } else {
+          scanner.fail_at_line("solution type " + std::to_string(type) +
+                               " is not supported (1 = scalar, 3 = symmetric tensor)");
         }
       } else {
-        scanner.fail_at_line("solution type " + std::to_string(type) +
-                             " is not supported (1 = scalar, 3 = symmetric tensor)");
+        token = skip_section(scanner);
+        continue;
       }
-    } else {
-      token = skip_section(scanner);
-      continue;
+      token = scanner.next_token();
     }
-    token = scanner.next_token();
+    if (!seen_version) fail(path, "not a Medit solution: no MeshVersionFormatted keyword");
+    if (!found) fail(path, "no SolAtVertices section");
+    return solution;
+  } catch (const std::bad_alloc&) {
+    // A header's counts that the contents do not hold, caught where the file is known.
+    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
   }
-  if (!seen_version) fail(path, "not a Medit solution: no MeshVersionFormatted keyword");
-  if (!found) fail(path, "no SolAtVertices section");
-  return solution;
 }
 
 void write_medit_solution(const VertexSolution& solution, const std::filesystem::path& path) {

@@ -37,6 +37,9 @@ TriangleSoup read_off(const std::filesystem::path& path) {
     read_counts(header);
   }
 
+  // Each vertex and face takes a line of at least a few characters.
+  require_count_fits(static_cast<std::uint64_t>(vertex_count) + static_cast<std::uint64_t>(face_count), 2, bytes.size(), path,
+                     "vertices and faces");
   TriangleSoup soup;
   soup.positions.reserve(static_cast<std::size_t>(vertex_count));
   for (std::int64_t v = 0; v < vertex_count; ++v) {

@@ -263,6 +263,9 @@ TriangleSoup read_ply(const std::filesystem::path& path) {
   bool have_vertices = false;
   std::vector<std::uint32_t> polygon;
   for (const PlyElement& element : header.elements) {
+    // An ASCII value takes a digit and a separator; a binary record with a list at least a byte.
+    require_count_fits(element.count, header.format == PlyFormat::kAscii ? 2 : 1, bytes.size() - header.data_offset, path,
+                       element.name + " records");
     if (const auto size = element.fixed_size()) reader.require_bytes(*size * element.count, element);
     if (element.name == "vertex") {
       int axis_of[3] = {-1, -1, -1};  // property index of x, y, z

@@ -2,6 +2,7 @@
 #include "anatomesh/mesh_io/surface_io.h"
 
 #include <algorithm>
+#include <new>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "formats.h"
@@ -57,26 +58,31 @@ std::vector<std::string> supported_surface_extensions() {
 }
 
 SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options) {
-  const std::string extension = lower_extension(path);
-  TriangleSoup soup;
-  if (extension == ".stl") {
-    soup = read_stl(path, options.merge_tolerance);
-  } else if (extension == ".obj") {
-    soup = read_obj(path);
-  } else if (extension == ".ply") {
-    soup = read_ply(path);
-  } else if (extension == ".off") {
-    soup = read_off(path);
-  } else if (extension == ".vtp" || extension == ".vtk") {
-    soup = read_vtk_polydata(path, options.label_array);
-  } else if (extension == ".mesh" || extension == ".meshb") {
-    soup = read_medit_surface(path);
-  } else {
-    fail(path, "unknown surface file extension '" + extension + "'; supported: " + join(supported_surface_extensions()));
+  try {
+    const std::string extension = lower_extension(path);
+    TriangleSoup soup;
+    if (extension == ".stl") {
+      soup = read_stl(path, options.merge_tolerance);
+    } else if (extension == ".obj") {
+      soup = read_obj(path);
+    } else if (extension == ".ply") {
+      soup = read_ply(path);
+    } else if (extension == ".off") {
+      soup = read_off(path);
+    } else if (extension == ".vtp" || extension == ".vtk") {
+      soup = read_vtk_polydata(path, options.label_array);
+    } else if (extension == ".mesh" || extension == ".meshb") {
+      soup = read_medit_surface(path);
+    } else {
+      fail(path, "unknown surface file extension '" + extension + "'; supported: " + join(supported_surface_extensions()));
+    }
+    if (soup.triangles.empty()) fail(path, "the file holds no triangles");
+    check_triangle_indices(soup, path);
+    return SurfaceMesh::from_triangles(std::move(soup.positions), soup.triangles, std::move(soup.labels), path.string());
+  } catch (const std::bad_alloc&) {
+    // A header's counts that the contents do not hold, caught where the file is known.
+    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
   }
-  if (soup.triangles.empty()) fail(path, "the file holds no triangles");
-  check_triangle_indices(soup, path);
-  return SurfaceMesh::from_triangles(std::move(soup.positions), soup.triangles, std::move(soup.labels), path.string());
 }
 
 void write_surface(const SurfaceMesh& mesh, const std::filesystem::path& path) {

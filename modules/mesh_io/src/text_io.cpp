@@ -53,6 +53,14 @@ std::string join(const std::vector<std::string>& items) {
   return joined;
 }
 
+void require_count_fits(std::uint64_t count, std::uint64_t bytes_each, std::uint64_t available, const std::filesystem::path& path,
+                        std::string_view what) {
+  if (bytes_each > 0 && count > available / bytes_each) {
+    fail(path, "the header claims " + std::to_string(count) + " " + std::string(what) + ", more than the " + std::to_string(available) +
+                   " bytes of data left can hold");
+  }
+}
+
 bool equals_ignoring_case(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {

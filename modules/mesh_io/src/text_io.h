@@ -33,6 +33,12 @@ std::string join(const std::vector<std::string>& items);
 
 bool equals_ignoring_case(std::string_view a, std::string_view b);
 
+// A header's count, checked before anything is allocated for it: `count` items of at least
+// `bytes_each` bytes must fit in the `available` bytes of the file, else Error naming the file
+// (a PLY claiming 300 million vertices in 200 bytes made the reader take 7 GB before it failed).
+void require_count_fits(std::uint64_t count, std::uint64_t bytes_each, std::uint64_t available, const std::filesystem::path& path,
+                        std::string_view what);
+
 // Shortest text that reads back to the same double (std::to_chars), appended to `out`.
 void append_number(std::string& out, double value);
 // The three coordinates of p, separated by spaces (no newline).
@@ -64,6 +70,7 @@ class TextScanner {
   std::int64_t parse_integer(std::string_view token, std::string_view what) const;
 
   std::size_t line() const { return token_line_; }
+  std::size_t text_size() const { return text_.size(); }
   const std::filesystem::path& source() const { return source_; }
   [[noreturn]] void fail_at_line(const std::string& message) const;
 

@@ -2,6 +2,7 @@
 #include "anatomesh/mesh_io/volume_io.h"
 
 #include <algorithm>
+#include <new>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "formats.h"
@@ -70,24 +71,29 @@ void write_volume(const TetMesh& mesh, const std::filesystem::path& path, const 
 }
 
 TetMesh read_volume(const std::filesystem::path& path) {
-  const std::string extension = lower_extension(path);
-  TetMesh mesh;
-  if (extension == ".vtu") {
-    mesh = read_vtu(path);
-  } else if (extension == ".msh") {
-    mesh = read_gmsh(path);
-  } else if (extension == ".mesh" || extension == ".meshb") {
-    MeditMesh medit = read_medit(path);
-    mesh.points = std::move(medit.vertices);
-    mesh.boundary_triangles = std::move(medit.triangles);
-    mesh.boundary_labels = std::move(medit.triangle_refs);
-    mesh.tetrahedra = std::move(medit.tetrahedra);
-    mesh.region_labels = std::move(medit.tetrahedron_refs);
-  } else {
-    fail(path, "unknown volume file extension '" + extension + "'; supported: " + join(supported_volume_extensions()));
+  try {
+    const std::string extension = lower_extension(path);
+    TetMesh mesh;
+    if (extension == ".vtu") {
+      mesh = read_vtu(path);
+    } else if (extension == ".msh") {
+      mesh = read_gmsh(path);
+    } else if (extension == ".mesh" || extension == ".meshb") {
+      MeditMesh medit = read_medit(path);
+      mesh.points = std::move(medit.vertices);
+      mesh.boundary_triangles = std::move(medit.triangles);
+      mesh.boundary_labels = std::move(medit.triangle_refs);
+      mesh.tetrahedra = std::move(medit.tetrahedra);
+      mesh.region_labels = std::move(medit.tetrahedron_refs);
+    } else {
+      fail(path, "unknown volume file extension '" + extension + "'; supported: " + join(supported_volume_extensions()));
+    }
+    check_volume(mesh, path);
+    return mesh;
+  } catch (const std::bad_alloc&) {
+    // A header's counts that the contents do not hold, caught where the file is known.
+    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
   }
-  check_volume(mesh, path);
-  return mesh;
 }
 
 }  // namespace anatomesh

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <new>
 #include <sstream>
 #include <string_view>
 
@@ -496,16 +497,21 @@ void write_ply(const PointCloud& cloud, const std::filesystem::path& temporary) 
 }  // namespace
 
 PointCloud read_point_cloud(const std::filesystem::path& path) {
-  const std::string extension = lowercase_extension(path);
-  if (extension != ".ply" && extension != ".xyz" && extension != ".pts" && extension != ".off") {
-    throw Error(path.string() + ": unknown point cloud extension '" + extension + "' (use .ply, .xyz, .pts or .off)");
+  try {
+    const std::string extension = lowercase_extension(path);
+    if (extension != ".ply" && extension != ".xyz" && extension != ".pts" && extension != ".off") {
+      throw Error(path.string() + ": unknown point cloud extension '" + extension + "' (use .ply, .xyz, .pts or .off)");
+    }
+    if (!std::filesystem::is_regular_file(path)) throw Error(path.string() + ": point cloud file not found");
+    const std::string text = read_whole_file(path);
+    if (extension == ".xyz") return read_xyz(path, text);
+    if (extension == ".pts") return read_pts(path, text);
+    if (extension == ".off") return read_off(path, text);
+    return read_ply(path, text);
+  } catch (const std::bad_alloc&) {
+    // A header's counts that the contents do not hold, caught where the file is known.
+    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
   }
-  if (!std::filesystem::is_regular_file(path)) throw Error(path.string() + ": point cloud file not found");
-  const std::string text = read_whole_file(path);
-  if (extension == ".xyz") return read_xyz(path, text);
-  if (extension == ".pts") return read_pts(path, text);
-  if (extension == ".off") return read_off(path, text);
-  return read_ply(path, text);
 }
 
 bool is_point_cloud_file(const std::filesystem::path& path) {
