@@ -154,6 +154,26 @@ int run_command(const std::optional<std::string>& config_path, const std::option
   return batch.failure_count() == 0 ? 0 : 1;
 }
 
+// Each output of the chosen command is checked before its work: its folder exists and may be
+// written, and a surface output's extension is one we write. Checked only at the end, a failure
+// came after minutes of meshing and left the outputs written before it (the surface, when the
+// report's folder was not writable).
+void require_output(const std::string& path) { require_writable_folder(path); }
+void require_output(const std::optional<std::string>& path) {
+  if (path) require_writable_folder(*path);
+}
+void require_surface_output(const std::string& path) {
+  require_writable_folder(path);
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::vector<std::string> supported = supported_surface_extensions();
+  if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
+    std::string list;
+    for (const std::string& name : supported) list += (list.empty() ? "" : ", ") + name;
+    throw Error(path + ": unknown surface file extension '" + extension + "'; supported: " + list);
+  }
+}
+
 // What a file's extension may hold, for `info`: .vtk and .mesh are ambiguous, so both readers
 // are tried; any other extension names one kind, whose reader's error is the one reported.
 struct InfoKinds {
@@ -380,6 +400,36 @@ int main(int argc, char** argv) {
 
     CaseConfig config = default_case();
     config.config_directory = std::filesystem::current_path();
+    if (*phantom) require_output(phantom_output);
+    if (*surface) {
+      require_surface_output(surface_output);
+      require_output(surface_report);
+    }
+    if (*reconstruct) {
+      require_surface_output(reconstruct_output);
+      require_output(reconstruct_report);
+    }
+    if (*smooth) {
+      require_surface_output(smooth_output);
+      require_output(smooth_report);
+    }
+    if (*simplify_command) {
+      require_surface_output(simplify_output);
+      require_output(simplify_report);
+    }
+    if (*metric_command) {
+      require_output(metric_output);
+      require_output(metric_report);
+      if (metric_mesh_output) require_surface_output(*metric_mesh_output);
+    }
+    if (*remesh_command) {
+      require_output(remesh_output);
+      require_output(remesh_report);
+    }
+    if (*volume) {
+      require_output(volume_output);
+      require_output(volume_report);
+    }
     if (*phantom) {
       if (!parse_phantom_shape(phantom_name)) {
         throw Error("phantom: unknown shape '" + phantom_name + "'; choose sphere, torus, bifurcation_aneurysm or nested_spheres");

@@ -78,6 +78,27 @@ TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {
   EXPECT_EQ(result.exit_code, 2);
 }
 
+// Every output is checked before the work: an unwritable report folder used to fail only after
+// the smoothing, with the surface already written; a surface output named .xyz after it too.
+TEST(Cli, OutputsAreCheckedBeforeTheWork) {
+  TemporaryDirectory folder;
+  ASSERT_EQ(run_cli("phantom sphere -o sphere.nii.gz --size 12 --spacing 1 1 1", folder.path()).exit_code, 0);
+  ASSERT_EQ(run_cli("surface sphere.nii.gz -o sphere.stl --label 1", folder.path()).exit_code, 0);
+  CommandResult result = run_cli("smooth sphere.stl -o out.stl --report missing_folder/report.json", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("missing_folder/report.json: the folder missing_folder does not exist"), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("volume change"), std::string::npos) << "the smoothing ran: " << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "out.stl"));
+  result = run_cli("smooth sphere.stl -o out.xyz", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("out.xyz: unknown surface file extension '.xyz'"), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("lambda|mu"), std::string::npos) << "the smoothing ran: " << result.output;
+  std::filesystem::create_directory(folder / "a_folder");
+  result = run_cli("simplify sphere.stl -o a_folder --hausdorff-relative 0.01", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("a_folder: is a folder, not a file name"), std::string::npos) << result.output;
+}
+
 TEST(Cli, ValidateAndRunConfigs) {
   TemporaryDirectory folder;
   write_text_file(folder / "bad.yaml", "phantom:\n  shape: sphere\n  sise: 20\n");

@@ -189,6 +189,16 @@ TEST(TaubinSmoothing, TheIndependentCheckFindsTheThicknessBoundKept) {
   EXPECT_GT(broken.vertices_over_bound, 0u);
   EXPECT_GT(broken.max_inward_ratio, 0.3);
   EXPECT_LT(broken.thinnest_after_mm, kept.thinnest_after_mm);
+
+  // An icosahedron's vertex normal passes through the opposite vertex, where the smoothing's ray
+  // test rounded outside all five triangles: two vertices went unbounded (0.33 of their
+  // thickness in), which the check caught.
+  const SurfaceMesh icosahedron = testing::make_icosphere(0, 16.0);
+  SurfaceMesh smoothed = icosahedron;
+  smooth_taubin(smoothed, {});
+  const ThicknessReport through_vertices = measure_thickness_kept(icosahedron, smoothed, {.fraction = 0.5});
+  EXPECT_EQ(through_vertices.thin_vertex_count, 12u);
+  EXPECT_EQ(through_vertices.vertices_over_bound, 0u) << "largest ratio " << through_vertices.max_inward_ratio;
 }
 
 TEST(TaubinSmoothing, EnclosedVolumeOfCube) {

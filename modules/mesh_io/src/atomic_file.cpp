@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <string>
 #include <system_error>
 
 #include "anatomesh/core/error.h"
@@ -26,17 +28,39 @@ std::filesystem::path temporary_name(const std::filesystem::path& path) {
 
 }  // namespace
 
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(const std::filesystem::path& temporary)>& write) {
+void require_writable_folder(const std::filesystem::path& path) {
   if (path.filename().empty()) throw Error(path.string() + ": not a file name");
   const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
   std::error_code folder_error;
   if (!std::filesystem::is_directory(folder, folder_error)) {
     throw Error(path.string() + ": the folder " + folder.string() + " does not exist");
   }
+  std::error_code kind_error;
+  if (std::filesystem::is_directory(path, kind_error)) throw Error(path.string() + ": is a folder, not a file name");
+  if (::access(folder.c_str(), W_OK) != 0) {
+    throw Error(path.string() + ": cannot write in the folder " + folder.string() + " (" + std::error_code(errno, std::generic_category()).message() +
+                ")");
+  }
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(const std::filesystem::path& temporary)>& write) {
+  require_writable_folder(path);
   const std::filesystem::path temporary = temporary_name(path);
   try {
     write(temporary);
+  } catch (const Error& error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    // The writers name the file they were given, the temporary: the user knows only `path`.
+    std::string message = error.what();
+    const std::string temporary_text = temporary.string();
+    if (message.find(temporary_text) == std::string::npos) throw;
+    for (std::size_t at = message.find(temporary_text); at != std::string::npos; at = message.find(temporary_text, at)) {
+      message.replace(at, temporary_text.size(), path.string());
+      at += path.string().size();
+    }
+    throw Error(message);
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);

@@ -140,9 +140,13 @@ void laplacian_step(const Rings& rings, const VertexMotion& motion, SmoothingWei
 }
 
 // The distance along the ray origin + t·direction (t > 0) to triangle abc, or infinity when the
-// ray misses it (Möller and Trumbore's test; a ray in the triangle's plane misses).
+// ray misses it (Möller and Trumbore's test; a ray in the triangle's plane misses). The
+// barycentric bounds have a slack of 1e-9: a ray through a vertex or along an edge of the far
+// side (an icosahedron's vertex normal passes through the opposite vertex; on voxel surfaces
+// rays meet grid vertices) rounds outside every triangle there, and the vertex went unbounded.
 double ray_hit(const Vector3& origin, const Vector3& direction, const Vector3& a, const Vector3& b, const Vector3& c) {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  constexpr double kSlack = 1e-9;
   const Vector3 edge1 = b - a, edge2 = c - a;
   const Vector3 p = cross(direction, edge2);
   const double determinant = dot(edge1, p);
@@ -150,10 +154,10 @@ double ray_hit(const Vector3& origin, const Vector3& direction, const Vector3& a
   const double inverse = 1.0 / determinant;
   const Vector3 to_origin = origin - a;
   const double u = dot(to_origin, p) * inverse;
-  if (u < 0.0 || u > 1.0) return kInfinity;
+  if (u < -kSlack || u > 1.0 + kSlack) return kInfinity;
   const Vector3 q = cross(to_origin, edge1);
   const double v = dot(direction, q) * inverse;
-  if (v < 0.0 || u + v > 1.0) return kInfinity;
+  if (v < -kSlack || u + v > 1.0 + kSlack) return kInfinity;
   const double t = dot(edge2, q) * inverse;
   return t > 0.0 ? t : kInfinity;
 }

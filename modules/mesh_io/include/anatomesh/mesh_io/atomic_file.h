@@ -9,10 +9,14 @@ namespace anatomesh {
 
 // Calls write(temporary) to produce the file next to `path` under a temporary name (same
 // folder, so the final rename cannot cross file systems), then renames it onto `path`.
-// If `write` throws, the temporary is removed and the exception propagates unchanged; `path`
-// keeps whatever it held before.  Throws Error naming `path` when the rename fails or when
+// If `write` throws, the temporary is removed and the exception propagates (an Error with the
+// temporary's name in its message put in terms of `path`); `path` keeps whatever it held before.  Throws Error naming `path` when the rename fails or when
 // `write` returned without creating the temporary.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temporary)>& write);
+
+// Throws Error naming `path` unless its folder exists and this process may create files in it:
+// for commands to check every output before their work, not after it.
+void require_writable_folder(const std::filesystem::path& path);
 
 }  // namespace anatomesh
