@@ -237,11 +237,43 @@ void finalize_case(CaseConfig& config, const std::string& where) {
       std::find(stages.begin(), stages.end(), "remesh") != stages.end() && !config.is_set("simplify.min_quality")) {
     config.set(*find_key("simplify", "min_quality"), kRemeshedGeometricMinQuality, false);
   }
+  const auto plain = [](const std::string& text) {
+    return !text.empty() && text.find('/') == std::string::npos && text.find('\\') == std::string::npos && text != "." && text != "..";
+  };
   const std::string& name = config.get_string("name");
-  if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos || name == "." || name == "..") {
-    throw Error(where + ": name '" + name + "' must be a plain folder name");
+  if (!plain(name)) throw Error(where + ": name '" + name + "' must be a plain folder name");
+  // Outputs stay in the case folder: a path out of it let two cases of a batch overwrite each
+  // other's files, or a config write anywhere.
+  for (const char* key : {"surface_files", "volume_files"}) {
+    for (const std::string& file : config.get_string_list(std::string("output.") + key)) {
+      if (!plain(file)) throw Error(where + ": output." + key + ": '" + file + "' must be a plain file name (written in the case folder)");
+    }
+  }
+  if (config.has_value("output.openfoam_directory") && !plain(config.get_string("output.openfoam_directory"))) {
+    throw Error(where + ": output.openfoam_directory: '" + config.get_string("output.openfoam_directory") +
+                "' must be a plain folder name (written in the case folder)");
   }
 }
+
+namespace {
+
+// yaml-cpp keeps one of two equal keys of a map without a word: a config that gives `input` twice
+// meshed the second file. Every map, at any depth, is checked.
+void reject_repeated_keys(const YAML::Node& node, const std::filesystem::path& source) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      if (entry.first.IsScalar() && !seen.insert(entry.first.Scalar()).second) {
+        throw Error(location(source, entry.first) + ": key '" + entry.first.Scalar() + "' appears twice in the same map");
+      }
+      reject_repeated_keys(entry.second, source);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& element : node) reject_repeated_keys(element, source);
+  }
+}
+
+}  // namespace
 
 Config parse_config_text(const std::string& text, const std::filesystem::path& source_name,
                          const std::filesystem::path& config_directory) {
@@ -253,6 +285,7 @@ Config parse_config_text(const std::string& text, const std::filesystem::path& s
   }
   if (root.IsNull()) throw Error(source_name.string() + ": the config is empty");
   if (!root.IsMap()) throw Error(location(source_name, root) + ": the config must be a map of keys");
+  reject_repeated_keys(root, source_name);
 
   Config config;
   config.source = source_name;

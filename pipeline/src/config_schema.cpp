@@ -304,10 +304,10 @@ const std::vector<KeyDescriptor>& table() {
        "closely, with more triangles).", ""},
       // ----- output ---------------------------------------------------------------------------
       {"output", "surface_files", ValueType::kStringList, "", Strings{"surface.vtp"}, 0, 0, {},
-       "Surface files written in the case folder; the format follows the extension "
+       "Surface files written in the case folder (plain file names); the format follows the extension "
        "(.stl, .obj, .ply, .off, .vtp, .vtk, .mesh).", ""},
       {"output", "volume_files", ValueType::kStringList, "", Strings{"volume.vtu", "volume.msh", "volume.mesh"}, 0, 0, {},
-       "Volume files written in the case folder (.vtu, .msh = Gmsh 4.1, .mesh = Medit).", ""},
+       "Volume files written in the case folder, plain file names (.vtu, .msh = Gmsh 4.1, .mesh = Medit).", ""},
       {"output", "openfoam_directory", ValueType::kString, "", {}, 0, 0, {},
        "Also write the volume as an OpenFOAM case folder of this name in the case folder (constant/polyMesh with "
        "one patch per face id and a cellZone per region, plus system/controlDict when missing).", ""},

@@ -55,6 +55,23 @@ TEST(Config, RemeshedGeometricMeshGetsTheHigherShapeFloor) {
       << find_key("simplify", "min_quality")->help;
 }
 
+// Outputs stay in the case folder: "../../x.vtp" or an absolute path let a case write anywhere,
+// and two cases of a batch overwrite each other's files.
+TEST(Config, OutputFilesArePlainNamesInTheCaseFolder) {
+  for (const char* bad : {"output: {surface_files: [../../escape.vtp]}", "output: {surface_files: [/tmp/abs.vtp]}",
+                          "output: {volume_files: [sub/volume.vtu]}", "output: {openfoam_directory: ../foam}"}) {
+    testing::expect_error([&] { parse(std::string("input: s.stl\n") + bad + "\n"); }, {"case.yaml", "must be a plain"});
+  }
+  EXPECT_NO_THROW(parse("input: s.stl\noutput: {surface_files: [a.vtp, b.stl], openfoam_directory: foam}\n"));
+}
+
+// yaml-cpp kept one of two equal keys without a word: `input` given twice meshed the second file.
+TEST(Config, ARepeatedKeyIsAnErrorWithItsLine) {
+  testing::expect_error([] { parse("input: a.stl\ninput: b.stl\n"); }, {"case.yaml:2", "'input' appears twice"});
+  testing::expect_error([] { parse("input: a.stl\nsmooth:\n  iterations: 5\n  iterations: 6\n"); }, {"case.yaml:4", "'iterations'"});
+  testing::expect_error([] { parse("cases:\n  - {name: a, input: a.stl, name: b}\n"); }, {"'name' appears twice"});
+}
+
 TEST(Config, SectionsAndListsParse) {
   const Config config = parse(
       "input: a.nii\n"
