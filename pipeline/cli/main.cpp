@@ -386,8 +386,18 @@ int main(int argc, char** argv) {
     if (*run) return run_command(run_config, run_output, logger);
     if (*validate) {
       const Config config = load_config(validate_config);
+      std::size_t invalid = 0;
       for (const CaseConfig& one : config.cases) {
+        if (!one.invalid.empty()) {
+          std::cout << "# case " << one.get_string("name") << ": INVALID: " << one.invalid << "\n\n";
+          ++invalid;
+          continue;
+        }
         std::cout << "# case " << one.get_string("name") << "\n" << one.to_yaml() << "\n";
+      }
+      if (invalid > 0) {
+        throw Error(validate_config + ": " + std::to_string(invalid) + " of " + std::to_string(config.cases.size()) +
+                    " case(s) invalid (each is reported failed by run, and the others run)");
       }
       std::cout << validate_config << ": valid, " << config.cases.size() << " case(s)\n";
       return 0;

@@ -311,11 +311,28 @@ Config parse_config_text(const std::string& text, const std::filesystem::path& s
     const std::string where = location(source_name, node) + " (case " + std::to_string(index + 1) + ")";
     if (!node.IsMap()) throw Error(where + ": each case must be a map of keys");
     CaseConfig one = defaults;
-    if (!node["name"]) {
-      one.set(*find_key("", "name"), std::string("case_") + std::to_string(index + 1), false);
+    const std::string default_name = std::string("case_") + std::to_string(index + 1);
+    if (!node["name"]) one.set(*find_key("", "name"), default_name, false);
+    try {
+      apply_map(one, node, "", source_name);
+      finalize_case(one, where);
+    } catch (const std::exception& error) {
+      // Reported as this case's failure; the others run. Its name, when it has a usable one.
+      const std::string message = dynamic_cast<const YAML::Exception*>(&error) != nullptr
+                                      ? where + ": " + static_cast<const YAML::Exception&>(error).msg
+                                      : std::string(error.what());
+      one = defaults;
+      std::string name = default_name;
+      if (node["name"] && node["name"].IsScalar()) {
+        const std::string given = node["name"].Scalar();
+        if (!given.empty() && given.find('/') == std::string::npos && given.find('\\') == std::string::npos && given != "." &&
+            given != "..") {
+          name = given;
+        }
+      }
+      one.set(*find_key("", "name"), name, true);
+      one.invalid = message;
     }
-    apply_map(one, node, "", source_name);
-    finalize_case(one, where);
     if (!names.insert(one.get_string("name")).second) {
       throw Error(where + ": case name '" + one.get_string("name") + "' is used twice; outputs would collide");
     }

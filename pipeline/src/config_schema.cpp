@@ -504,7 +504,9 @@ std::string configuration_markdown() {
        << "the matching one-shot subcommand (`--key-name`, `_` written `-`).\n\n"
        << "A config is a YAML map of these keys (sections are nested maps). A batch lists cases under\n"
        << "`cases:`; keys outside `cases` are defaults for every case. Unknown keys, wrong types and\n"
-       << "out-of-range values are errors that name the file, line and key.\n";
+       << "out-of-range values are errors that name the file, line and key, and so is a key given twice\n"
+       << "in one map. Such an error in a case's own keys fails that case only: `run` reports it and runs\n"
+       << "the others; in the keys outside `cases`, which every case shares, it fails the config.\n";
   for (const SectionDescriptor& section : sections()) {
     text << "\n## " << (section.name.empty() ? "Top level" : "`" + std::string(section.name) + "`") << "\n\n"
          << section.help << "\n\n"

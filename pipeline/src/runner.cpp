@@ -635,6 +635,12 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
   report["case"] = result.name;
   report["config"] = config.to_json();
   report["stages"] = nlohmann::json::array();
+  if (!config.invalid.empty()) {
+    // Its keys were refused when the config was read: nothing to run, nothing written.
+    result.success = false;
+    result.error = config.invalid;
+    return result;
+  }
   const Stopwatch total;
   try {
     // ----- read ---------------------------------------------------------------------------

@@ -122,6 +122,21 @@ TEST(Cli, ValidateAndRunConfigs) {
   EXPECT_EQ(result.exit_code, 1) << result.output;  // one case fails, the batch reports it
   EXPECT_NE(result.output.find("1 of 2 case(s) succeeded"), std::string::npos) << result.output;
   EXPECT_TRUE(std::filesystem::exists(folder / "anatomesh_output/ball/surface.vtp"));
+
+  // A case whose own keys are invalid does not stop the batch: it is reported, the others run.
+  write_text_file(folder / "one_bad.yaml",
+                  "stages: [surface, smooth]\nphantom: {size: 16, spacing: [1, 1, 1]}\noutput_directory: out_one_bad\n"
+                  "cases:\n  - {name: bad, phantom: {shape: sphere}, volume: {quality: 0.5}}\n  - {name: ball, phantom: {shape: sphere}}\n");
+  result = run_cli("validate one_bad.yaml", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("# case bad: INVALID: "), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("one_bad.yaml:5"), std::string::npos) << result.output;
+  result = run_cli("run one_bad.yaml", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("1 of 2 case(s) succeeded"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("volume.quality"), std::string::npos) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(folder / "out_one_bad/ball/surface.vtp"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "out_one_bad/bad"));
 }
 
 }  // namespace

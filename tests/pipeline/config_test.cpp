@@ -133,8 +133,15 @@ TEST(Config, BatchAppliesTopLevelDefaultsAndChecksNames) {
   EXPECT_EQ(config.cases[2].get_string("name"), "case_3");
   const std::string duplicate = error_of("cases:\n  - {name: a, input: a.nii}\n  - {name: a, input: b.nii}\n");
   EXPECT_NE(duplicate.find("used twice"), std::string::npos) << duplicate;
-  const std::string in_case = error_of("cases:\n  - {name: a, input: a.nii}\n  - {name: b, smooth: {mu: 3}}\n");
-  EXPECT_NE(in_case.find("case.yaml:3"), std::string::npos) << in_case;
+  // A case with invalid keys of its own is kept, marked invalid, for the batch to report while
+  // the others run; top-level keys are every case's, so an error there fails the config.
+  const Config with_invalid = parse("cases:\n  - {name: a, input: a.nii}\n  - {name: b, smooth: {mu: 3}}\n");
+  ASSERT_EQ(with_invalid.cases.size(), 2u);
+  EXPECT_EQ(with_invalid.cases[0].invalid, "");
+  EXPECT_EQ(with_invalid.cases[1].get_string("name"), "b");
+  EXPECT_NE(with_invalid.cases[1].invalid.find("case.yaml:3"), std::string::npos) << with_invalid.cases[1].invalid;
+  EXPECT_NE(with_invalid.cases[1].invalid.find("smooth.mu"), std::string::npos) << with_invalid.cases[1].invalid;
+  EXPECT_NE(error_of("smooth: {mu: 3}\ncases:\n  - {name: a, input: a.nii}\n").find("smooth.mu"), std::string::npos);
 }
 
 TEST(Config, MissingFile) {

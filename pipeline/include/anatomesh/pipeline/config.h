@@ -34,6 +34,10 @@ class CaseConfig {
   std::string to_yaml() const;
 
   std::filesystem::path config_directory;  // relative paths in the config are relative to this
+  // Set when this case of a batch has invalid keys of its own: the message (file, line, key). Such
+  // a case is reported failed and not run; the other cases run (a batch goes on past a failing
+  // case). Errors in the top-level keys, which every case shares, still fail the whole config.
+  std::string invalid;
 
  private:
   std::map<std::string, Value, std::less<>> values_;
