@@ -477,7 +477,7 @@ int main(int argc, char** argv) {
         options = extraction_options(config, image);
       }
       ExtractionReport extraction;
-      const SurfaceMesh mesh = extract_surface(image, options, &extraction, logger);
+      const SurfaceMesh mesh = extract_case_surface(image, options, config, &extraction, logger);
       nlohmann::json report{{"extraction", to_json(extraction)}, {"checks", surface_checks_json(mesh)}};
       const LabelBoundaryDistance distance = measure_label_boundary_distance(mesh, image, options);
       report["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm},

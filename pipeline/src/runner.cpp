@@ -144,7 +144,28 @@ ExtractionOptions extraction_options(const CaseConfig& config, const Image& imag
     options.inside = config.get_string("surface.inside") == "below" ? InsideSide::kBelow : InsideSide::kAbove;
   }
   options.largest_component = config.get_bool("surface.largest_component");
+  if (options.labels.empty() && !options.threshold) {
+    // Neither given and no label in the map: say so, naming the image (the extraction's own
+    // message asked for labels or a threshold, as if the user had left out a key).
+    throw Error(image_source(config) + ": no voxel holds a label (every value rounds to 0 or below): nothing to extract; "
+                "for a grey image give surface.threshold");
+  }
   return options;
+}
+
+std::string image_source(const CaseConfig& config) {
+  if (config.has_value("phantom.shape")) return "the " + config.get_string("phantom.shape") + " phantom";
+  return config.has_value("input") ? config.get_string("input") : std::string("the image");
+}
+
+SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& options, const CaseConfig& config,
+                                 ExtractionReport* report, const Logger& logger) {
+  try {
+    return extract_surface(image, options, report, logger);
+  } catch (const Error& error) {
+    // The extraction knows the voxels, not the file they came from.
+    throw Error(image_source(config) + ": " + error.what());
+  }
 }
 
 SmoothingOptions smoothing_options(const CaseConfig& config) {
@@ -742,7 +763,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       } else if (stage == "surface") {
         if (!have_image) throw Error("stage 'surface' needs an image input, but " + config.get_string("input") + " is a surface mesh");
         ExtractionReport extraction;
-        surface = extract_surface(image, inside, &extraction, logger);
+        surface = extract_case_surface(image, inside, config, &extraction, logger);
         have_surface = true;
         stage_json["extraction"] = to_json(extraction);
         stage_json["checks"] = surface_checks_json(surface);

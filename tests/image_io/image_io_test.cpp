@@ -308,6 +308,13 @@ TEST(ReadImageErrors, TruncatedNiftiIsRefused) {
   expect_error([&] { read_image(folder / "cut.nii.gz"); }, {"cut.nii.gz"});
 }
 
+TEST(ReadImageErrors, MissingMetaDataFileIsNamed) {
+  const TemporaryDirectory folder;
+  write_text_file(folder / "header.mhd",
+                  "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = nothere.raw\n");
+  expect_error([&] { read_image(folder / "header.mhd"); }, {"header.mhd", "nothere.raw", "does not exist"});
+}
+
 TEST(ReadImageErrors, TwoDimensionalImage) {
   const TemporaryDirectory folder;
   write_text_file(folder / "slice.mha",

@@ -76,6 +76,19 @@ TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {
 
   result = run_cli("frobnicate", folder.path());
   EXPECT_EQ(result.exit_code, 2);
+
+  // A label map with no label: the message names the image and says what is wrong (it asked for
+  // labels or a threshold, naming no file).
+  write_text_file(folder / "zeros.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\nElementDataFile = zeros.raw\n");
+  write_text_file(folder / "zeros.raw", std::string(512, '\0'));
+  result = run_cli("surface zeros.mhd -o zeros.stl", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("zeros.mhd: no voxel holds a label"), std::string::npos) << result.output;
+  result = run_cli("phantom sphere -o ball.nii.gz --size 12 --spacing 1 1 1", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  result = run_cli("surface ball.nii.gz -o ball.stl --label 5", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("ball.nii.gz: label 5 not found"), std::string::npos) << result.output;
 }
 
 // Every output is checked before the work: an unwritable report folder used to fail only after

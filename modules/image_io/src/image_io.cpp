@@ -90,12 +90,41 @@ class TemporaryFile {
   fs::path path_;
 };
 
+// A MetaImage header's ElementDataFile, when it names one file (not LOCAL, a LIST or a pattern),
+// must exist beside it: ITK's message named the header and said only "No such file or directory".
+void require_meta_data_file(const fs::path& header, const std::string& name) {
+  std::ifstream stream(header, std::ios::binary);
+  std::string line;
+  while (std::getline(stream, line)) {
+    const std::size_t equals = line.find('=');
+    if (equals == std::string::npos) continue;
+    std::string key = line.substr(0, equals);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    key.erase(0, key.find_first_not_of(" \t"));
+    if (key != "ElementDataFile") continue;
+    std::string value = line.substr(equals + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (value.empty() || value == "LOCAL" || value.rfind("LIST", 0) == 0 || value.find('%') != std::string::npos ||
+        value.find(' ') != std::string::npos) {
+      return;
+    }
+    const fs::path data = fs::path(value).is_absolute() ? fs::path(value) : header.parent_path() / value;
+    std::error_code error;
+    if (!fs::is_regular_file(data, error)) {
+      throw Error(name + ": its data file " + data.string() + " (ElementDataFile) does not exist");
+    }
+    return;
+  }
+}
+
 // `path` is the file ITK opens; `name` the one the user gave, for messages.
 Image read_with_itk(const fs::path& path, const std::string& name, const QuietItk& quiet) {
   itk::ImageIOBase::Pointer io = itk::ImageIOFactory::CreateImageIO(path.string().c_str(), itk::IOFileModeEnum::ReadMode);
   if (!io) {
     throw Error(name + ": not an image format anatomesh can read (supported: " + kSupportedFormats + ")");
   }
+  if (image_extension(path) == ".mhd") require_meta_data_file(path, name);
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();

@@ -54,6 +54,11 @@ std::filesystem::path resolve_path(const CaseConfig& config, const std::string& 
 PhantomOptions phantom_options(const CaseConfig& config);
 // With neither surface.labels nor surface.threshold: every positive label present in `image`.
 ExtractionOptions extraction_options(const CaseConfig& config, const Image& image);
+// What a case's image is called in messages: its input file, or "the sphere phantom".
+std::string image_source(const CaseConfig& config);
+// extract_surface, its errors prefixed with image_source(config).
+SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& options, const CaseConfig& config,
+                                 ExtractionReport* report, const Logger& logger);
 SmoothingOptions smoothing_options(const CaseConfig& config);
 SimplifyOptions simplify_options(const CaseConfig& config);
 VolumeOptions volume_options(const CaseConfig& config);
