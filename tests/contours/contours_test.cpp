@@ -249,6 +249,9 @@ TEST(ReadContours, DegenerateContoursAreRefused) {
                {"line.contours:2", "encloses no area"});
   expect_error([&] { parse_contour_text("slice 0\ncontour\n0 0\n2 2\n2 0\n0 3\n" + good_slice, "bow.contours"); },
                {"bow.contours:2", "crosses itself"});
+  // A symmetric figure eight: its lobes cancel to no signed area, which was reported as collinear.
+  expect_error([&] { parse_contour_text("slice 0\ncontour\n0 0\n5 5\n5 0\n0 5\n" + good_slice, "eight.contours"); },
+               {"eight.contours:2", "crosses itself"});
   expect_error([&] { parse_contour_text("slice 0\ncontour\n0 0\n2 0\n0 2\ncontour\n1 -1\n3 -1\n1 1\n" + good_slice, "cross.contours"); },
                {"cross.contours", "crosses the contour"});
   expect_error([&] { parse_contour_text("slice 0\n" + good_slice, "empty.contours"); }, {"empty.contours:1", "has no contour"});

@@ -223,6 +223,7 @@ void validate_contours(ContourStack& stack) {
     if (slice.contours.empty()) {
       throw Error(slice.where + ": the slice has no contour; leave out slices where the object is absent (the ends are capped)");
     }
+    const Contour* without_area = nullptr;
     for (Contour& contour : slice.contours) {
       auto& points = contour.points;
       // Consecutive repeats (and a last point repeating the first) carry no shape.
@@ -242,11 +243,11 @@ void validate_contours(ContourStack& stack) {
         extent = std::max({extent, std::abs(b.x - points[0].x), std::abs(b.y - points[0].y)});
       }
       // Relative to the contour's own size, so that micrometre-scale contours are not refused.
-      if (std::abs(0.5 * area) <= 1e-9 * extent * extent) {
-        throw Error(contour.where + ": the contour encloses no area (its points are collinear)");
-      }
+      if (std::abs(0.5 * area) <= 1e-9 * extent * extent && without_area == nullptr) without_area = &contour;
     }
+    // Crossings first: a figure eight encloses no signed area either, and "collinear" misled.
     check_crossings(slice);
+    if (without_area != nullptr) throw Error(without_area->where + ": the contour encloses no area (its points are collinear)");
   }
   std::stable_sort(stack.slices.begin(), stack.slices.end(), [](const ContourSlice& a, const ContourSlice& b) { return a.z < b.z; });
   for (std::size_t s = 1; s < stack.slices.size(); ++s) {

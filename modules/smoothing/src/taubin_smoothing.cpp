@@ -476,6 +476,14 @@ SmoothingReport smooth_taubin(SurfaceMesh& mesh, const SmoothingOptions& options
   report.seconds = stopwatch.seconds();
   logger.info("smooth: " + std::to_string(options.iterations) + " lambda|mu iterations, volume change " +
               std::to_string(report.volume_change_percent) + " %");
+  // The filter keeps the volume of shapes many edges across (marching-cubes organs: below 0.2%);
+  // a mesh whose features are a few edges across is all high frequency to it (a cube of 12
+  // triangles lost 80%).
+  if (std::abs(report.volume_change_percent) > 1.0) {
+    logger.warning("smooth: the enclosed volume changed by " + std::to_string(report.volume_change_percent) +
+                   " %: the mesh is coarse for the filter, which keeps the volume of shapes many edges across (fewer "
+                   "iterations, or a finer surface)");
+  }
   return report;
 }
 
