@@ -347,6 +347,12 @@ std::string format_number(double value) {
   return text.str();
 }
 
+// "[a, b]", or "[a, inf)" when there is no upper bound: numbers must be finite, so `.inf` itself
+// is refused (a range printed "[0, inf]" promised it).
+std::string range_text(const KeyDescriptor& key) {
+  return "[" + format_number(key.minimum) + ", " + format_number(key.maximum) + (std::isinf(key.maximum) ? ")" : "]");
+}
+
 std::string choices_text(const KeyDescriptor& key) {
   std::string text;
   for (std::size_t i = 0; i < key.choices.size(); ++i) text += (i ? ", " : "") + std::string(key.choices[i]);
@@ -370,7 +376,7 @@ double parse_number(const KeyDescriptor& key, const std::string& text, bool inte
     }
   }
   if (value < key.minimum || value > key.maximum) {
-    throw Error(label + ": " + text + " is out of range [" + format_number(key.minimum) + ", " + format_number(key.maximum) + "]" +
+    throw Error(label + ": " + text + " is out of range " + range_text(key) +
                 (key.unit.empty() ? "" : " " + std::string(key.unit)));
   }
   return value;
@@ -517,7 +523,7 @@ std::string configuration_markdown() {
       if (!key->choices.empty()) {
         range = choices_text(*key);
       } else if (is_number_type(key->type)) {
-        range = "[" + format_number(key->minimum) + ", " + format_number(key->maximum) + "]";
+        range = range_text(*key);
       }
       text << "| `" << key->qualified_name() << "` | " << type_name(key->type) << " | " << key->unit << " | "
            << (std::holds_alternative<std::monostate>(key->default_value) ? "" : "`" + format_value(key->default_value) + "`")
