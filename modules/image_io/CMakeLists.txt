@@ -16,6 +16,7 @@ add_library(anatomesh_image_io
   src/image_io_support.cpp
   src/meta_compressed.cpp
   src/nifti_length.cpp
+  src/png_check.cpp
   src/slice_stack.cpp)
 target_include_directories(anatomesh_image_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # GDCM's own headers (gdcm::Trace, to keep it quiet) come with ITK's GDCM module.

@@ -1,8 +1,10 @@
 // Slice stacks: PNG/TIFF/raw slices by folder, printf pattern and glob; NRRD and DICOM stacks; and the bad inputs.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cstdint>
 #include <fstream>
+#include <string>
 
 #include "anatomesh/image_io/image_io.h"
 #include "anatomesh/image_io/slice_stack.h"
@@ -146,6 +148,65 @@ TEST(SliceStackErrors, SlicesOfDifferentSizes) {
   write_slice_stack(make_stack(7, 5, 3), folder / "s%d.png", "uint8", 1);
   write_slice_stack(make_stack(7, 6, 1), folder / "s%d.png", "uint8", 4);
   expect_error([&] { read_slice_stack(folder / "s%d.png", {}); }, {"s4.png", "7x6", "s1.png", "7x5", "same size"});
+}
+
+// A PNG chunk: length, type, data, and the CRC of type and data, as the PNG standard lays it out.
+std::string png_chunk(const std::string& type, const std::string& data) {
+  std::string chunk;
+  const auto put32 = [&chunk](std::uint32_t value) {
+    for (int shift = 24; shift >= 0; shift -= 8) chunk.push_back(static_cast<char>((value >> shift) & 0xff));
+  };
+  put32(static_cast<std::uint32_t>(data.size()));
+  const std::string body = type + data;
+  chunk += body;
+  put32(static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()))));
+  return chunk;
+}
+
+// A 4 x 4 palette PNG (colour type 3) whose pixel indices are `index(x, y)`, with a palette of
+// black, green and blue: a label map as painting programs save it.
+std::string palette_png(int (*index)(int, int)) {
+  std::string header("\0\0\0\4\0\0\0\4\x08\x03\0\0\0", 13);
+  std::string rows;
+  for (int y = 0; y < 4; ++y) {
+    rows.push_back('\0');  // filter: none
+    for (int x = 0; x < 4; ++x) rows.push_back(static_cast<char>(index(x, y)));
+  }
+  uLongf packed_size = compressBound(static_cast<uLong>(rows.size()));
+  std::string packed(packed_size, '\0');
+  compress(reinterpret_cast<Bytef*>(packed.data()), &packed_size, reinterpret_cast<const Bytef*>(rows.data()), static_cast<uLong>(rows.size()));
+  packed.resize(packed_size);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", header) + png_chunk("PLTE", std::string("\0\0\0\0\xff\0\0\0\xff", 9)) +
+         png_chunk("IDAT", packed) + png_chunk("IEND", "");
+}
+
+// Palette slices are read as their indices: expanded to RGB they came out as luminance (the
+// labels 1 and 2 as 182.4 and 18.4), and the default "every label but 0" found neither.
+TEST(SliceStack, PalettePngSlicesKeepTheirIndices) {
+  const TemporaryDirectory folder;
+  for (int slice = 0; slice < 3; ++slice) {
+    testing::write_text_file(folder / ("p" + std::to_string(slice) + ".png"), palette_png([](int x, int y) { return (x + y) % 3; }));
+  }
+  const Image image = read_slice_stack(folder / "p%d.png", {});
+  EXPECT_EQ(image.at(0, 0, 0), 0.0f);
+  EXPECT_EQ(image.at(1, 0, 1), 1.0f);
+  EXPECT_EQ(image.at(1, 1, 2), 2.0f);
+}
+
+// libpng aborted the process on a PNG cut inside its chunks (SIGABRT, the whole batch gone).
+TEST(SliceStackErrors, CutOrCorruptPngIsAnError) {
+  const TemporaryDirectory folder;
+  const std::string whole = palette_png([](int x, int y) { return (x * y) % 3; });
+  for (int slice = 0; slice < 3; ++slice) testing::write_text_file(folder / ("c" + std::to_string(slice) + ".png"), whole);
+  testing::write_text_file(folder / "c1.png", whole.substr(0, 30));
+  expect_error([&] { read_slice_stack(folder / "c%d.png", {}); }, {"c1.png", "cut short"});
+  std::string flipped = whole;
+  flipped[45] = static_cast<char>(flipped[45] ^ 0x10);  // inside the PLTE or IDAT data
+  testing::write_text_file(folder / "c1.png", flipped);
+  expect_error([&] { read_slice_stack(folder / "c%d.png", {}); }, {"c1.png", "checksum"});
+  testing::write_text_file(folder / "c1.png", std::string("\x89PNG\r\n\x1a\nxxxx", 12));
+  expect_error([&] { read_slice_stack(folder / "c%d.png", {}); }, {"c1.png"});
+  expect_error([&] { read_image(folder / "c1.png"); }, {"c1.png"});
 }
 
 TEST(SliceStackErrors, MissingSliceInPattern) {

@@ -125,6 +125,7 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
     throw Error(name + ": not an image format anatomesh can read (supported: " + kSupportedFormats + ")");
   }
   if (image_extension(path) == ".mhd") require_meta_data_file(path, name);
+  if (image_extension(path) == ".png") check_png_structure(path, name);
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();

@@ -84,4 +84,8 @@ std::optional<std::vector<float>> read_compressed_meta_voxels(const std::filesys
 // than `data_bytes` bytes of voxel data after its vox_offset, or its compressed stream is corrupt.
 void check_nifti_data_length(const std::filesystem::path& path, std::uint64_t data_bytes, const std::string& name);
 
+// Throws Error naming `name` unless the PNG at `path` is whole: every chunk within the file with
+// a matching CRC, IHDR first, image data and an IEND (libpng aborted the process on a cut file).
+void check_png_structure(const std::filesystem::path& path, const std::string& name);
+
 }  // namespace anatomesh::image_io_detail
