@@ -231,6 +231,10 @@ const std::vector<KeyDescriptor>& table() {
        "Quality floor in the metric for collapses, flips and moves, unless the triangles replaced were worse.", ""},
       {"remesh", "iterations", ValueType::kInteger, "", std::int64_t{10}, 1, 100, {},
        "Rounds of split, collapse, flip and relocation (fewer when a round changes nothing).", ""},
+      {"remesh", "max_triangles", ValueType::kInteger, "", std::int64_t{5000000}, 1000, 1e9, {},
+       "The most triangles the metric may ask for, estimated before any work (its area over a unit "
+       "triangle's); more is refused with the estimate (a thin slab whose corners were held to h_min grew past "
+       "a million triangles and ran on). Raise it when that many are wanted.", ""},
       // ----- volume ---------------------------------------------------------------------------
       {"volume", "quality", ValueType::kReal, "", 1.5, 1.0, 100.0, {},
        "Bound on the radius-edge ratio of every tetrahedron (TetGen -q).", ""},

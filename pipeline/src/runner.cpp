@@ -407,6 +407,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   options.normal_angle_deg = config.get_real("remesh.normal_angle_deg");
   options.min_quality = config.get_real("remesh.min_quality");
   options.iterations = static_cast<int>(config.get_integer("remesh.iterations"));
+  options.max_triangles = static_cast<std::size_t>(config.get_integer("remesh.max_triangles"));
   const double epsilon = resolve_remesh_hausdorff(surface, options);
   // The metric for ε/2: a chord of length √2 (the longest a unit mesh keeps) then deviates by ε.
   MetricOptions metric;
@@ -446,6 +447,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                                {"gradation", metric_report.gradation},
                                {"anisotropic", report.anisotropic},
                                {"iterations", report.iterations_run},
+                               {"estimated_triangles", report.estimated_triangle_count},
                                {"splits", report.split_count},
                                {"collapses", report.collapse_count},
                                {"flips", report.flip_count},

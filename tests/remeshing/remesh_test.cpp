@@ -72,6 +72,24 @@ TEST(Remesh, CoarsensADenseSphereToAUniformSize) {
   EXPECT_GE(report.output_unit_mesh.mean_quality, 0.9);
   EXPECT_GE(report.output_unit_mesh.min_quality, 0.3);
   expect_promises_kept(input, mesh, 0.1);
+  // The estimate the call checks first: the sphere's area in the metric over a unit triangle's
+  // (4π·10² / 1.5² / (√3/4) = 1,290), within the 20% that a polyhedron's smaller area and the
+  // unit mesh's spread of lengths leave.
+  EXPECT_NEAR(static_cast<double>(report.estimated_triangle_count), 1290.0, 0.2 * 1290.0);
+  EXPECT_NEAR(static_cast<double>(mesh.triangle_count()), static_cast<double>(report.estimated_triangle_count),
+              0.3 * static_cast<double>(report.estimated_triangle_count));
+}
+
+// A metric asking for more triangles than max_triangles is refused before any work, with its
+// estimate: a thin slab whose corners were held to h_min ran on without end.
+TEST(Remesh, RefusesAMetricThatAsksForTooManyTriangles) {
+  SurfaceMesh mesh = testing::make_icosphere(2, 10.0);
+  const SurfaceMesh input = mesh;
+  testing::expect_error([&] { remesh(mesh, uniform_metric(mesh, 0.1), {.hausdorff = 0.1, .max_triangles = 100000}); },
+                        {"remesh: the metric asks for about 28", "more than max_triangles (100000)"});  // 4π·10²/0.1²/(√3/4) = 290,215 on the sphere
+  EXPECT_EQ(mesh.triangle_count(), input.triangle_count());
+  testing::expect_error([&] { remesh(mesh, uniform_metric(mesh, 1.0), {.hausdorff = 0.1, .max_triangles = 10}); },
+                        {"max_triangles must be in [1000, 1e9]"});
 }
 
 TEST(Remesh, KeepsCornersAndRidgesOfACube) {

@@ -1669,6 +1669,28 @@ double resolve_remesh_hausdorff(const SurfaceMesh& mesh, const RemeshOptions& op
   return resolve_hausdorff_tolerance(mesh, options.hausdorff, options.hausdorff_relative, "remesh");
 }
 
+namespace {
+
+// The surface's area in the metric over a unit equilateral triangle's (√3/4): about the number of
+// triangles a unit mesh of it has. Each triangle's metric area is ½·√det of its edge Gram matrix
+// in the mean of its vertex tensors.
+std::size_t estimated_unit_triangle_count(const SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>& tensors) {
+  double area = 0.0;
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+    const auto v = mesh.triangle(TriangleId(t));
+    const Vector3 e1 = mesh.position(VertexId(v[1])) - mesh.position(VertexId(v[0]));
+    const Vector3 e2 = mesh.position(VertexId(v[2])) - mesh.position(VertexId(v[0]));
+    const SymmetricMatrix3 mean = (1.0 / 3.0) * (tensors[v[0]] + tensors[v[1]] + tensors[v[2]]);
+    const double g11 = mean.quadratic_form(e1), g22 = mean.quadratic_form(e2), g12 = dot(e1, mean * e2);
+    area += 0.5 * std::sqrt(std::max(0.0, g11 * g22 - g12 * g12));
+  }
+  const double count = area / (std::sqrt(3.0) / 4.0);
+  return count < 1e18 ? static_cast<std::size_t>(count) : std::numeric_limits<std::size_t>::max();
+}
+
+}  // namespace
+
 MetricField remesh(SurfaceMesh& mesh, const MetricField& metric, const RemeshOptions& options, RemeshReport* report_out,
                    const Logger& logger) {
   const Stopwatch stopwatch;
@@ -1700,7 +1722,17 @@ MetricField remesh(SurfaceMesh& mesh, const MetricField& metric, const RemeshOpt
       tensors[old_to_new[v]] = metric.metrics[v];
     }
   }
+  if (options.max_triangles < 1000 || options.max_triangles > 1'000'000'000) {
+    throw Error("remesh: max_triangles must be in [1000, 1e9], got " + std::to_string(options.max_triangles));
+  }
   RemeshReport report;
+  report.estimated_triangle_count = estimated_unit_triangle_count(mesh, tensors);
+  logger.info("remesh: the metric asks for about " + std::to_string(report.estimated_triangle_count) + " triangles");
+  if (report.estimated_triangle_count > options.max_triangles) {
+    throw Error("remesh: the metric asks for about " + std::to_string(report.estimated_triangle_count) +
+                " triangles, more than max_triangles (" + std::to_string(options.max_triangles) +
+                "); raise h_min or the Hausdorff tolerance, or max_triangles if that many are wanted");
+  }
   report.input_vertex_count = mesh.vertex_count();
   report.input_triangle_count = mesh.triangle_count();
   report.hausdorff_mm = epsilon;

@@ -41,6 +41,11 @@ struct RemeshOptions {
   // unless the triangles it replaces were already worse; a closing pass works on the triangles
   // still below it. (0, 1).
   double min_quality = 0.3;
+  // The most triangles the metric may ask for: its area (summed over the input's triangles) over
+  // that of a unit equilateral triangle, estimated before any work. Above it the call is refused:
+  // a 10 x 10 x 0.001 mm slab, its corners held to h_min, grew past a million triangles and ran
+  // on without end. [1000, 1e9].
+  std::size_t max_triangles = 5'000'000;
 };
 
 // Why a candidate operation was refused, counted in the report.
@@ -86,6 +91,7 @@ struct RemeshReport {
   double hausdorff_mm = 0.0;
   bool anisotropic = false;
   int iterations_run = 0;
+  std::size_t estimated_triangle_count = 0;  // what the metric asks for (RemeshOptions::max_triangles)
   std::size_t split_count = 0, collapse_count = 0, flip_count = 0, relocation_count = 0;
   // Repair-pass collapses that merged two ridge lines around a sliver (collapse_merges_ridge_lines);
   // counted in collapse_count too.
