@@ -174,6 +174,18 @@ void require_surface_output(const std::string& path) {
   }
 }
 
+void require_volume_output(const std::string& path) {
+  require_writable_folder(path);
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::vector<std::string> supported = supported_volume_extensions();
+  if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
+    std::string list;
+    for (const std::string& name : supported) list += (list.empty() ? "" : ", ") + name;
+    throw Error(path + ": unknown volume file extension '" + extension + "'; supported: " + list);
+  }
+}
+
 // What a file's extension may hold, for `info`: .vtk and .mesh are ambiguous, so both readers
 // are tried; any other extension names one kind, whose reader's error is the one reported.
 struct InfoKinds {
@@ -437,7 +449,7 @@ int main(int argc, char** argv) {
       require_output(remesh_report);
     }
     if (*volume) {
-      require_output(volume_output);
+      require_volume_output(volume_output);
       require_output(volume_report);
     }
     if (*phantom) {
@@ -629,10 +641,18 @@ int main(int argc, char** argv) {
       try {
         tets = run_volume_stage(mesh, config, stage, logger);
       } catch (const SurfaceRejectedError& rejected) {
-        // The only file a refused surface leaves: the triangles the user has to repair.
+        // The files a refused surface leaves: the triangles the user has to repair, and the
+        // report (asked for) saying why.
         const std::filesystem::path findings = volume_output + ".preflight.vtp";
         write_preflight_findings(mesh, rejected, findings);
-        throw Error(std::string(rejected.what()) + " (the offending triangles are in " + findings.string() + ")");
+        const std::string message = volume_input + ": " + rejected.what() + " (the offending triangles are in " + findings.string() + ")";
+        stage["error"] = message;
+        write_report_file(volume_report, stage);
+        throw Error(message);
+      } catch (const Error& error) {
+        stage["error"] = error.what();
+        write_report_file(volume_report, stage);
+        throw;
       }
       write_volume(tets, volume_output, names);
       if (volume_openfoam) {

@@ -23,6 +23,7 @@
 #include "anatomesh/smoothing/taubin_smoothing.h"
 #include "anatomesh/pipeline/label_boundary_distance.h"
 #include "anatomesh/pipeline/slice_input.h"
+#include "anatomesh/verification/self_intersection.h"
 #include "anatomesh/reconstruction/point_cloud.h"
 #include "anatomesh/mesh_io/solution_io.h"
 #include "anatomesh/volume/cap_open_ends.h"
@@ -259,7 +260,24 @@ std::string broken_surface_promises(const HausdorffReport& distance, double boun
 
 }  // namespace
 
+namespace {
+
+// A surface stage promises no crossing in its output and keeps the input's shape: on an input
+// that crosses itself it can only fail, after its work, blaming its own output ("18
+// self-intersecting triangle pairs"). Refused up front, naming the input's crossing.
+void require_no_crossing(const SurfaceMesh& input, const std::string& stage) {
+  const SelfIntersectionReport crossings = find_self_intersections(input, 1);
+  if (crossings.intersecting_pair_count == 0) return;
+  const auto [first, second] = crossings.pairs.front();
+  throw Error(stage + ": the input surface crosses itself (" + std::to_string(crossings.intersecting_pair_count) +
+              " triangle pairs, e.g. triangles " + std::to_string(first) + " and " + std::to_string(second) +
+              "); repair it first (separate the touching parts)");
+}
+
+}  // namespace
+
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger) {
+  require_no_crossing(surface, "simplify");
   const SurfaceMesh input = surface;
   const SurfaceCheckReport input_checks = check_surface(input);
   nlohmann::json json;
@@ -398,6 +416,7 @@ nlohmann::json to_json(const UnitMeshReport& r) {
 }  // namespace
 
 MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
+  require_no_crossing(surface, "remesh");
   surface.compact();
   const SurfaceMesh input = surface;
   const SurfaceCheckReport input_checks = check_surface(input);

@@ -91,6 +91,37 @@ TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {
   EXPECT_NE(result.output.find("ball.nii.gz: label 5 not found"), std::string::npos) << result.output;
 }
 
+// Two unit cubes overlapping by half: a surface stage refuses the crossing input up front (it
+// used to work for seconds and then blame its output: "18 self-intersecting triangle pairs").
+// The volume stage writes the report it is asked for when it refuses a surface.
+TEST(Cli, CrossingInputsAreRefusedUpFront) {
+  TemporaryDirectory folder;
+  std::string obj;
+  for (const double offset : {0.0, 0.5}) {
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) obj += "v " + std::to_string(i + offset) + " " + std::to_string(j + offset / 2) + " " + std::to_string(k) + "\n";
+  }
+  const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                            {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const int cube : {0, 8}) {
+    for (const auto& f : faces) obj += "f " + std::to_string(f[0] + cube + 1) + " " + std::to_string(f[1] + cube + 1) + " " + std::to_string(f[2] + cube + 1) + "\n";
+  }
+  write_text_file(folder / "overlap.obj", obj);
+  for (const char* command : {"remesh overlap.obj -o out.mesh", "simplify overlap.obj -o out.obj --hausdorff-relative 0.01"}) {
+    const CommandResult result = run_cli(command, folder.path());
+    EXPECT_EQ(result.exit_code, 1) << command;
+    EXPECT_NE(result.output.find("the input surface crosses itself"), std::string::npos) << command << ": " << result.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(folder / "out.mesh"));
+  const CommandResult volume = run_cli("volume overlap.obj -o out.vtu --report volume.json", folder.path());
+  EXPECT_EQ(volume.exit_code, 1) << volume.output;
+  EXPECT_NE(volume.output.find("overlap.obj: "), std::string::npos) << volume.output;
+  ASSERT_TRUE(std::filesystem::exists(folder / "volume.json"));
+  EXPECT_NE(read_text_file(folder / "volume.json").find("\"error\""), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(folder / "out.vtu"));
+}
+
 // Every output is checked before the work: an unwritable report folder used to fail only after
 // the smoothing, with the surface already written; a surface output named .xyz after it too.
 TEST(Cli, OutputsAreCheckedBeforeTheWork) {
