@@ -519,6 +519,14 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   broken += broken_areas;
   stage_json["promises_kept"] = broken.empty();
   if (!broken.empty()) throw StageFailure("remesh: the computational mesh breaks its promises:" + broken, stage_json);
+  // Unit edges are the aim, not a promise: a surface whose features the metric cannot follow (a
+  // 100 x 0.01 x 0.01 mm box, every operation refused) came back unchanged and silent.
+  const double unit = stage_json["remeshing"]["output_in_metric"]["fraction_unit_edges"].get<double>();
+  if (unit < 0.5) {
+    logger.warning("remesh: only " + std::to_string(100.0 * unit) +
+                   "% of the edges are unit in the metric; see the refusals in the report (features closer than the sizes, "
+                   "or a tolerance too tight to move)");
+  }
   return result;
 }
 
@@ -684,6 +692,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     return result;
   }
   const Stopwatch total;
+  std::string current_stage = "read";  // named in the report when the case fails
   try {
     // ----- read ---------------------------------------------------------------------------
     const Stopwatch read_time;
@@ -774,6 +783,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     const ExtractionOptions inside =
         slice_inside ? *slice_inside : (have_image ? extraction_options(config, image) : ExtractionOptions{});
     for (const std::string& stage : stages) {
+      current_stage = stage;
       const Stopwatch stage_time;
       nlohmann::json stage_json{{"stage", stage}};
       if (stage == "surface" && have_points) {
@@ -867,6 +877,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     }
 
     // ----- write: only when every stage succeeded, each file atomically --------------------
+    current_stage = "write";
     std::filesystem::create_directories(result.output_directory);
     if (have_surface) {
       for (const std::string& file : config.get_string_list("output.surface_files")) {
@@ -912,7 +923,10 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     result.outputs.clear();
   }
   report["success"] = result.success;
-  if (!result.success) report["error"] = result.error;
+  if (!result.success) {
+    report["error"] = result.error;
+    report["failed_stage"] = current_stage;
+  }
   nlohmann::json outputs = nlohmann::json::array();
   for (const auto& path : result.outputs) outputs.push_back(path.string());
   report["outputs"] = outputs;
