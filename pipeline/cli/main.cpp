@@ -303,7 +303,8 @@ int main(int argc, char** argv) {
                       "contour file (.contours, or .vtp with --input-kind contours)")->required();
   std::optional<std::string> surface_input_kind;
   surface->add_option("--input-kind", surface_input_kind, "How to read IMAGE (default auto)")
-      ->type_name("auto|image|slices|contours");
+      ->type_name("auto|image|slices|contours")
+      ->check(CLI::IsMember({"auto", "image", "slices", "contours"}));
   surface->add_option("-o,--output", surface_output, "Output surface (.vtp, .stl, .obj, .ply, .off, .vtk, .mesh)")->required();
   surface->add_option("--report", surface_report, "Also write the stage report as JSON");
   SectionFlags surface_flags(*surface, "surface");

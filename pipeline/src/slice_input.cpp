@@ -63,6 +63,13 @@ SliceInput read_slice_input(const CaseConfig& config, SliceInputKind kind, const
     ContourSurfaceReport field;
     result.image = contour_distance_field(stack, contour_surface_options(config), &field);
     result.inside = distance_field_inside();
+    // Contours narrower than the pixel leave no voxel inside: say which key helps (the extraction
+    // reported only that no voxel was below its threshold).
+    if (std::none_of(result.image.values.begin(), result.image.values.end(), [](float value) { return value < 0.0f; })) {
+      throw Error(input.string() + ": no pixel of the " + std::to_string(field.pixel_size_mm) +
+                  " mm grid falls inside a contour (the contours are narrow for it, or far apart from each other); give a "
+                  "smaller contours.pixel_size");
+    }
     result.inside.largest_component = config.get_bool("surface.largest_component");
     result.report = {{"slices", field.slice_count},
                      {"contours", field.contour_count},
