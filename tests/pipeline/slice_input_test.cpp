@@ -128,10 +128,17 @@ TEST(SliceInput, BadSliceInputsFailTheCaseWithTheFileNamed) {
   fs::remove(folder / "gap" / "s2.png");
   fs::create_directories(folder / "empty");
   testing::write_text_file(folder / "bad.contours", "slice 0\ncontour\n0 0\n1 0\nslice 1\ncontour\n0 0\n1 0\n0 1\n");
+  // Two small squares 1000 mm apart: the automatic pixel (the extent over 512) is wider than both.
+  std::string far_apart;
+  for (const char* z : {"0", "1"}) {
+    far_apart += std::string("slice ") + z + "\ncontour\n0 0\n1 0\n1 1\n0 1\ncontour\n1000 0\n1001 0\n1001 1\n1000 1\n";
+  }
+  testing::write_text_file(folder / "far.contours", far_apart);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"input: gap/s%d.png\nslices: {first_index: 1, last_index: 4}\n", "s2.png"},
       {"input: empty\ninput_kind: slices\n", "holds no slice files"},
       {"input: bad.contours\n", "bad.contours:2"},
+      {"input: far.contours\n", "give a smaller contours.pixel_size"},
   };
   for (const auto& [yaml, expected] : cases) {
     const Config config = parse_config_text("name: bad\n" + yaml + "surface: {threshold: 0.5}\n", "bad.yaml", folder.path());
