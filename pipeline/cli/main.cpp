@@ -162,29 +162,19 @@ void require_output(const std::string& path) { require_writable_folder(path); }
 void require_output(const std::optional<std::string>& path) {
   if (path) require_writable_folder(*path);
 }
-void require_surface_output(const std::string& path) {
+// The folder as above, and an extension among `supported` (`kind` names the format family).
+void require_output_format(const std::string& path, const std::vector<std::string>& supported, const char* kind) {
   require_writable_folder(path);
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const std::vector<std::string> supported = supported_surface_extensions();
   if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
     std::string list;
     for (const std::string& name : supported) list += (list.empty() ? "" : ", ") + name;
-    throw Error(path + ": unknown surface file extension '" + extension + "'; supported: " + list);
+    throw Error(path + ": unknown " + kind + " file extension '" + extension + "'; supported: " + list);
   }
 }
-
-void require_volume_output(const std::string& path) {
-  require_writable_folder(path);
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const std::vector<std::string> supported = supported_volume_extensions();
-  if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
-    std::string list;
-    for (const std::string& name : supported) list += (list.empty() ? "" : ", ") + name;
-    throw Error(path + ": unknown volume file extension '" + extension + "'; supported: " + list);
-  }
-}
+void require_surface_output(const std::string& path) { require_output_format(path, supported_surface_extensions(), "surface"); }
+void require_volume_output(const std::string& path) { require_output_format(path, supported_volume_extensions(), "volume"); }
 
 // What a file's extension may hold, for `info`: .vtk and .mesh are ambiguous, so both readers
 // are tried; any other extension names one kind, whose reader's error is the one reported.
