@@ -122,6 +122,16 @@ TEST(SurfaceIo, LegacyVtkPolygonsAreTriangulatedWithTheirLabel) {
                   "0 0 0 1 0 0 1 1 0 0 1 0 2 0 0\nPOLYGONS 2 9\n4 0 1 2 3\n3 1 4 2\n"
                   "CELL_DATA 2\nSCALARS CellEntityIds int 1\nLOOKUP_TABLE default\n7 9\n");
   const SurfaceMesh mesh = read_surface(path);
+  // Field data of the whole dataset before the points, point data with normals and a lookup table
+  // after the cells: read past, the labels the same.
+  write_text_file(folder / "extras.vtk",
+                  "# vtk DataFile Version 3.0\nsquare\nASCII\nDATASET POLYDATA\nFIELD FieldData 1\nTIME 1 1 double\n0.5\n"
+                  "POINTS 5 float\n0 0 0 1 0 0 1 1 0 0 1 0 2 0 0\nPOLYGONS 2 9\n4 0 1 2 3\n3 1 4 2\n"
+                  "CELL_DATA 2\nSCALARS CellEntityIds int 1\nLOOKUP_TABLE default\n7 9\n"
+                  "POINT_DATA 5\nNORMALS n float\n0 0 1 0 0 1 0 0 1 0 0 1 0 0 1\nSCALARS s float 1\nLOOKUP_TABLE t\n1 2 3 4 5\n");
+  const SurfaceMesh extras = read_surface(folder / "extras.vtk");
+  ASSERT_EQ(extras.triangle_count(), 3u);
+  EXPECT_EQ(extras.label(TriangleId(2)), 9);
   ASSERT_EQ(mesh.triangle_count(), 3u);
   EXPECT_EQ(mesh.label(TriangleId(0)), 7);
   EXPECT_EQ(mesh.label(TriangleId(1)), 7);

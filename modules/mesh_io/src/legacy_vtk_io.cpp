@@ -217,6 +217,25 @@ CellList read_cells(LegacyReader& reader, bool binary, const std::string& sectio
   return cells;
 }
 
+// A FIELD block after its keyword: its arrays, each read and checked; with `kept`, those of one
+// component and `count` tuples are kept by name.
+void read_field(LegacyReader& reader, bool binary, std::uint64_t count, const std::string& where,
+                std::map<std::string, std::vector<double>>* kept) {
+  reader.word();  // the field's name
+  const std::uint64_t arrays = reader.count(where);
+  reader.rest_of_line();
+  for (std::uint64_t a = 0; a < arrays; ++a) {
+    const std::string name(reader.word());
+    const std::uint64_t components = reader.count(where + " " + name), tuples = reader.count(where + " " + name);
+    const std::string type(reader.word());
+    reader.rest_of_line();
+    if (components == 0 || components > 9) reader.fail(where + " " + name + ": " + std::to_string(components) + " components");
+    std::vector<double> values = reader.values(components * tuples, type, binary, where + " " + name);
+    reader.skip_metadata();
+    if (kept != nullptr && components == 1 && tuples == count) (*kept)[name] = std::move(values);
+  }
+}
+
 // The attributes of POINT_DATA or CELL_DATA with `count` tuples: each array read (and checked)
 // and kept by name when it has one component.
 void read_attributes(LegacyReader& reader, bool binary, std::uint64_t count, const std::string& section,
@@ -261,19 +280,7 @@ void read_attributes(LegacyReader& reader, bool binary, std::uint64_t count, con
       reader.rest_of_line();
       reader.values(count * dimension, type, binary, where + " " + name);
     } else if (keyword == "FIELD") {
-      reader.word();  // the field's name
-      const std::uint64_t arrays = reader.count(where);
-      reader.rest_of_line();
-      for (std::uint64_t a = 0; a < arrays; ++a) {
-        const std::string name(reader.word());
-        const std::uint64_t components = reader.count(where + " " + name), tuples = reader.count(where + " " + name);
-        const std::string type(reader.word());
-        reader.rest_of_line();
-        if (components == 0 || components > 9) reader.fail(where + " " + name + ": " + std::to_string(components) + " components");
-        std::vector<double> values = reader.values(components * tuples, type, binary, where + " " + name);
-        reader.skip_metadata();
-        if (kept != nullptr && components == 1 && tuples == count) (*kept)[name] = std::move(values);
-      }
+      read_field(reader, binary, count, where, kept);
       continue;
     } else {
       reader.fail(section + ": unknown attribute '" + keyword.substr(0, 40) + "'");
@@ -337,6 +344,9 @@ TriangleSoup read_legacy_vtk_polydata(const std::filesystem::path& path, const s
       read_attributes(reader, binary, *cell_data_count, "CELL_DATA", &cell_arrays);
     } else if (keyword == "METADATA") {
       reader.skip_metadata_body();
+    } else if (keyword == "FIELD") {
+      // Field data of the whole dataset (a time value, say): read past, nothing is kept.
+      read_field(reader, binary, 0, "FIELD", nullptr);
     } else {
       reader.fail("unknown section '" + keyword.substr(0, 40) + "'");
     }
