@@ -139,6 +139,13 @@ int run_command(const std::optional<std::string>& config_path, const std::option
       std::cout << "ok      " << result.name << " -> " << result.output_directory.string() << "\n";
       for (const auto& stage : result.report["stages"]) {
         if (stage.contains("checks")) print_surface_summary("  " + stage["stage"].get<std::string>(), stage["checks"]);
+        if (stage["stage"] == "metric" && stage.contains("metric")) {
+          const auto& metric = stage["metric"];
+          std::cout << "  metric: " << metric["vertices"] << " vertices, " << (metric["anisotropic"].get<bool>() ? "tensors" : "sizes")
+                    << " " << fmt::format("{:.4g}-{:.4g}", metric["size_min_mm"].get<double>(), metric["size_max_mm"].get<double>())
+                    << " mm (h_min " << fmt::format("{:.4g}", metric["h_min_mm"].get<double>()) << ", h_max "
+                    << fmt::format("{:.4g}", metric["h_max_mm"].get<double>()) << ")\n";
+        }
         if (stage.contains("volume")) {
           const auto& quality = stage["volume"]["quality"];
           std::cout << "  volume: " << quality["tetrahedra"] << " tetrahedra, " << quality["points"] << " points, dihedral "
