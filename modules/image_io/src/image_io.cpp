@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
-#include <new>
 #include <optional>
 #include <string>
 
@@ -223,7 +222,7 @@ void write_with_itk(const Image& image, const fs::path& path, itk::ImageIOBase* 
 }  // namespace
 
 Image read_image(const fs::path& path) {
-  try {
+  return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const QuietItk quiet;
     const std::string name = path.string();
     std::error_code error;
@@ -238,10 +237,7 @@ Image read_image(const fs::path& path) {
     }
     check_read_image(image, name);
     return image;
-  } catch (const std::bad_alloc&) {
-    // A header's counts that the contents do not hold, caught where the file is known.
-    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
-  }
+  });
 }
 
 void write_image(const Image& image, const fs::path& path, const std::string& pixel_type) {

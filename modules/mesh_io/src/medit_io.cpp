@@ -2,7 +2,6 @@
 // section skipped) and .sol (SolAtVertices, scalar or symmetric tensor), as read by MMG.
 #include <cctype>
 #include <cstdint>
-#include <new>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "anatomesh/mesh_io/solution_io.h"
@@ -183,7 +182,7 @@ namespace anatomesh {
 using namespace mesh_io_detail;
 
 VertexSolution read_medit_solution(const std::filesystem::path& path) {
-  try {
+  return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const std::string bytes = read_whole_file(path);
     TextScanner scanner(bytes, path, '#');
     VertexSolution solution;
@@ -238,10 +237,7 @@ VertexSolution read_medit_solution(const std::filesystem::path& path) {
     if (!seen_version) fail(path, "not a Medit solution: no MeshVersionFormatted keyword");
     if (!found) fail(path, "no SolAtVertices section");
     return solution;
-  } catch (const std::bad_alloc&) {
-    // A header's counts that the contents do not hold, caught where the file is known.
-    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
-  }
+  });
 }
 
 void write_medit_solution(const VertexSolution& solution, const std::filesystem::path& path) {

@@ -2,7 +2,6 @@
 #include "anatomesh/mesh_io/surface_io.h"
 
 #include <algorithm>
-#include <new>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "formats.h"
@@ -58,7 +57,7 @@ std::vector<std::string> supported_surface_extensions() {
 }
 
 SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options) {
-  try {
+  return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const std::string extension = lower_extension(path);
     TriangleSoup soup;
     if (extension == ".stl") {
@@ -79,10 +78,7 @@ SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOpt
     if (soup.triangles.empty()) fail(path, "the file holds no triangles");
     check_triangle_indices(soup, path);
     return SurfaceMesh::from_triangles(std::move(soup.positions), soup.triangles, std::move(soup.labels), path.string());
-  } catch (const std::bad_alloc&) {
-    // A header's counts that the contents do not hold, caught where the file is known.
-    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
-  }
+  });
 }
 
 void write_surface(const SurfaceMesh& mesh, const std::filesystem::path& path) {

@@ -2,7 +2,6 @@
 #include "anatomesh/mesh_io/volume_io.h"
 
 #include <algorithm>
-#include <new>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "formats.h"
@@ -71,7 +70,7 @@ void write_volume(const TetMesh& mesh, const std::filesystem::path& path, const 
 }
 
 TetMesh read_volume(const std::filesystem::path& path) {
-  try {
+  return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const std::string extension = lower_extension(path);
     TetMesh mesh;
     if (extension == ".vtu") {
@@ -90,10 +89,7 @@ TetMesh read_volume(const std::filesystem::path& path) {
     }
     check_volume(mesh, path);
     return mesh;
-  } catch (const std::bad_alloc&) {
-    // A header's counts that the contents do not hold, caught where the file is known.
-    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
-  }
+  });
 }
 
 }  // namespace anatomesh

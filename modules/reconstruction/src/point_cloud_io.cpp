@@ -8,7 +8,6 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
-#include <new>
 #include <sstream>
 #include <string_view>
 
@@ -497,7 +496,7 @@ void write_ply(const PointCloud& cloud, const std::filesystem::path& temporary) 
 }  // namespace
 
 PointCloud read_point_cloud(const std::filesystem::path& path) {
-  try {
+  return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const std::string extension = lowercase_extension(path);
     if (extension != ".ply" && extension != ".xyz" && extension != ".pts" && extension != ".off") {
       throw Error(path.string() + ": unknown point cloud extension '" + extension + "' (use .ply, .xyz, .pts or .off)");
@@ -508,10 +507,7 @@ PointCloud read_point_cloud(const std::filesystem::path& path) {
     if (extension == ".pts") return read_pts(path, text);
     if (extension == ".off") return read_off(path, text);
     return read_ply(path, text);
-  } catch (const std::bad_alloc&) {
-    // A header's counts that the contents do not hold, caught where the file is known.
-    throw Error(path.string() + ": not enough memory to read it (do the counts in its header match its contents?)");
-  }
+  });
 }
 
 bool is_point_cloud_file(const std::filesystem::path& path) {
