@@ -119,6 +119,18 @@ void write_report_file(const std::optional<std::string>& path, const nlohmann::j
   });
 }
 
+// Runs a stage of a one-shot command; when it breaks a promise, the report it asked for is
+// written with the measurements before the error goes on.
+template <class Run>
+auto writing_failure_report(const std::optional<std::string>& report_path, Run&& run) -> decltype(run()) {
+  try {
+    return run();
+  } catch (const StageFailure& failure) {
+    write_report_file(report_path, failure.report);
+    throw;
+  }
+}
+
 void print_surface_summary(const std::string& what, const nlohmann::json& checks) {
   std::cout << what << ": " << checks["vertices"] << " vertices, " << checks["triangles"] << " triangles, "
             << (checks["closed"].get<bool>() ? "closed" : "open") << ", "
@@ -522,13 +534,7 @@ int main(int argc, char** argv) {
       smooth_flags.apply(config);
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(smooth_input);
-      nlohmann::json report;
-      try {
-        report = run_smooth_stage(mesh, config, logger);
-      } catch (const StageFailure& failure) {
-        write_report_file(smooth_report, failure.report);
-        throw;
-      }
+      const nlohmann::json report = writing_failure_report(smooth_report, [&] { return run_smooth_stage(mesh, config, logger); });
       write_surface(mesh, smooth_output);
       write_report_file(smooth_report, report);
       const auto& smoothing = report["smoothing"];
@@ -551,13 +557,8 @@ int main(int argc, char** argv) {
       simplify_flags.apply(config);
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(simplify_input);
-      nlohmann::json report;
-      try {
-        report = run_simplify_stage(mesh, simplify_options(config), logger);
-      } catch (const StageFailure& failure) {
-        write_report_file(simplify_report, failure.report);
-        throw;
-      }
+      const nlohmann::json report =
+          writing_failure_report(simplify_report, [&] { return run_simplify_stage(mesh, simplify_options(config), logger); });
       write_surface(mesh, simplify_output);
       write_report_file(simplify_report, report);
       const auto& result = report["simplification"];
@@ -598,13 +599,7 @@ int main(int argc, char** argv) {
       if (!remesh_output.ends_with(".mesh")) throw Error("remesh: the output must be a Medit .mesh (its metric goes beside it as .sol), got " + remesh_output);
       SurfaceMesh mesh = read_surface(remesh_input);
       nlohmann::json report;
-      MetricField field;
-      try {
-        field = run_remesh_stage(mesh, config, report, logger);
-      } catch (const StageFailure& failure) {
-        write_report_file(remesh_report, failure.report);
-        throw;
-      }
+      const MetricField field = writing_failure_report(remesh_report, [&] { return run_remesh_stage(mesh, config, report, logger); });
       const std::string solution_output = remesh_output.substr(0, remesh_output.size() - 5) + ".sol";
       write_surface(mesh, remesh_output);
       write_medit_solution(to_solution(field), solution_output);

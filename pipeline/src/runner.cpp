@@ -795,6 +795,16 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     // What counts as inside, decided once: without labels or threshold it scans every voxel.
     const ExtractionOptions inside =
         slice_inside ? *slice_inside : (have_image ? extraction_options(config, image) : ExtractionOptions{});
+    // A stage that broke a promise leaves its measurements in the report before the case fails.
+    const auto keeping_failure_report = [&report](nlohmann::json& stage_json, const auto& run) {
+      try {
+        run();
+      } catch (const StageFailure& failure) {
+        stage_json.update(failure.report);
+        report["stages"].push_back(stage_json);
+        throw;
+      }
+    };
     for (const std::string& stage : stages) {
       current_stage = stage;
       const Stopwatch stage_time;
@@ -824,26 +834,14 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         }
       } else if (stage == "smooth") {
         if (!have_surface) throw Error("stage 'smooth' needs a surface");
-        try {
-          stage_json.update(run_smooth_stage(surface, config, logger));
-        } catch (const StageFailure& failure) {
-          stage_json.update(failure.report);
-          report["stages"].push_back(stage_json);
-          throw;
-        }
+        keeping_failure_report(stage_json, [&] { stage_json.update(run_smooth_stage(surface, config, logger)); });
         if (have_image) {
           const LabelBoundaryDistance distance = measure_label_boundary_distance(surface, image, inside);
           stage_json["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm}};
         }
       } else if (stage == "simplify") {
         if (!have_surface) throw Error("stage 'simplify' needs a surface");
-        try {
-          stage_json.update(run_simplify_stage(surface, simplify_options(config), logger));
-        } catch (const StageFailure& failure) {
-          stage_json.update(failure.report);
-          report["stages"].push_back(stage_json);
-          throw;
-        }
+        keeping_failure_report(stage_json, [&] { stage_json.update(run_simplify_stage(surface, simplify_options(config), logger)); });
       } else if (stage == "metric") {
         if (!have_surface) throw Error("stage 'metric' needs a surface");
         metric = run_metric_stage(surface, config, stage_json, logger);
@@ -859,14 +857,10 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
           stage_json["caps"] = cap_surface_open_ends(surface, logger);
           surface_capped = true;
         }
-        try {
+        keeping_failure_report(stage_json, [&] {
           computational = run_remesh_stage(surface, config, stage_json, logger);
           computational_surface = surface;
-        } catch (const StageFailure& failure) {
-          stage_json.update(failure.report);
-          report["stages"].push_back(stage_json);
-          throw;
-        }
+        });
         // The volume stage takes its sizes from the computational mesh's metric.
         metric_solution = to_solution(*computational);
         metric_sizes_from = "remesh stage";
