@@ -181,12 +181,18 @@ void require_output(const std::string& path) { require_writable_folder(path); }
 void require_output(const std::optional<std::string>& path) {
   if (path) require_writable_folder(*path);
 }
+std::string lowercase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+bool contains(const std::vector<std::string>& list, const std::string& item) { return std::find(list.begin(), list.end(), item) != list.end(); }
+
 // The folder as above, and an extension among `supported` (`kind` names the format family).
 void require_output_format(const std::string& path, const std::vector<std::string>& supported, const char* kind) {
   require_writable_folder(path);
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
+  const std::string extension = lowercase(std::filesystem::path(path).extension().string());
+  if (!contains(supported, extension)) {
     std::string list;
     for (const std::string& name : supported) list += (list.empty() ? "" : ", ") + name;
     throw Error(path + ": unknown " + kind + " file extension '" + extension + "'; supported: " + list);
@@ -195,27 +201,24 @@ void require_output_format(const std::string& path, const std::vector<std::strin
 void require_surface_output(const std::string& path) { require_output_format(path, supported_surface_extensions(), "surface"); }
 void require_volume_output(const std::string& path) { require_output_format(path, supported_volume_extensions(), "volume"); }
 
-// What a file's extension may hold, for `info`: .vtk and .mesh are ambiguous, so both readers
-// are tried; any other extension names one kind, whose reader's error is the one reported.
+// What a file's extension may hold, for `info`: the readers whose extension lists name it (.vtk
+// is a surface or an image, .mesh a surface or a volume), whose errors are the ones reported; an
+// extension none names tries all three.
 struct InfoKinds {
   bool surface = false, volume = false, image = false;
 };
 
 InfoKinds info_kinds(const std::filesystem::path& file) {
-  std::string name = file.filename().string();
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const auto ends_with = [&](std::string_view suffix) { return name.size() >= suffix.size() && name.ends_with(suffix); };
   if (std::filesystem::is_directory(file)) return {.image = true};  // a DICOM series
-  if (ends_with(".vtk")) return {.surface = true, .image = true};
-  if (ends_with(".mesh") || ends_with(".meshb")) return {.surface = true, .volume = true};
-  if (ends_with(".vtu") || ends_with(".msh")) return {.volume = true};
-  for (const char* extension : {".stl", ".obj", ".ply", ".off", ".vtp"}) {
-    if (ends_with(extension)) return {.surface = true};
-  }
-  for (const char* extension : {".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr"}) {
-    if (ends_with(extension)) return {.image = true};
-  }
-  return {.surface = true, .volume = true, .image = true};
+  const std::string name = lowercase(file.filename().string());
+  const std::string extension = name.ends_with(".nii.gz") ? ".nii.gz" : lowercase(file.extension().string());
+  // The Medit readers also take .meshb, to refuse binary Medit by name.
+  const bool binary_medit = extension == ".meshb";
+  const InfoKinds kinds{.surface = binary_medit || contains(supported_surface_extensions(), extension),
+                        .volume = binary_medit || contains(supported_volume_extensions(), extension),
+                        .image = contains({".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".vtk"}, extension)};
+  if (!kinds.surface && !kinds.volume && !kinds.image) return {.surface = true, .volume = true, .image = true};
+  return kinds;
 }
 
 int info_command(const std::string& path) {

@@ -183,6 +183,12 @@ CaseConfig default_case() {
 // where the remesher's support twists and its splits fold.
 constexpr double kRemeshedGeometricMinQuality = 0.5;
 
+// A file or folder name with no path in it: what a case's name and its outputs must be, so that
+// everything a case writes stays in its own folder.
+bool is_plain_name(const std::string& text) {
+  return !text.empty() && text.find('/') == std::string::npos && text.find('\\') == std::string::npos && text != "." && text != "..";
+}
+
 void finalize_case(CaseConfig& config, const std::string& where) {
   const bool has_input = config.has_value("input");
   const bool has_phantom = config.has_value("phantom.shape");
@@ -237,19 +243,16 @@ void finalize_case(CaseConfig& config, const std::string& where) {
       std::find(stages.begin(), stages.end(), "remesh") != stages.end() && !config.is_set("simplify.min_quality")) {
     config.set(*find_key("simplify", "min_quality"), kRemeshedGeometricMinQuality, false);
   }
-  const auto plain = [](const std::string& text) {
-    return !text.empty() && text.find('/') == std::string::npos && text.find('\\') == std::string::npos && text != "." && text != "..";
-  };
   const std::string& name = config.get_string("name");
-  if (!plain(name)) throw Error(where + ": name '" + name + "' must be a plain folder name");
+  if (!is_plain_name(name)) throw Error(where + ": name '" + name + "' must be a plain folder name");
   // Outputs stay in the case folder: a path out of it let two cases of a batch overwrite each
   // other's files, or a config write anywhere.
   for (const char* key : {"surface_files", "volume_files"}) {
     for (const std::string& file : config.get_string_list(std::string("output.") + key)) {
-      if (!plain(file)) throw Error(where + ": output." + key + ": '" + file + "' must be a plain file name (written in the case folder)");
+      if (!is_plain_name(file)) throw Error(where + ": output." + key + ": '" + file + "' must be a plain file name (written in the case folder)");
     }
   }
-  if (config.has_value("output.openfoam_directory") && !plain(config.get_string("output.openfoam_directory"))) {
+  if (config.has_value("output.openfoam_directory") && !is_plain_name(config.get_string("output.openfoam_directory"))) {
     throw Error(where + ": output.openfoam_directory: '" + config.get_string("output.openfoam_directory") +
                 "' must be a plain folder name (written in the case folder)");
   }
@@ -323,13 +326,7 @@ Config parse_config_text(const std::string& text, const std::filesystem::path& s
                                       : std::string(error.what());
       one = defaults;
       std::string name = default_name;
-      if (node["name"] && node["name"].IsScalar()) {
-        const std::string given = node["name"].Scalar();
-        if (!given.empty() && given.find('/') == std::string::npos && given.find('\\') == std::string::npos && given != "." &&
-            given != "..") {
-          name = given;
-        }
-      }
+      if (node["name"] && node["name"].IsScalar() && is_plain_name(node["name"].Scalar())) name = node["name"].Scalar();
       one.set(*find_key("", "name"), name, true);
       one.invalid = message;
     }

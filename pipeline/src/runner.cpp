@@ -118,20 +118,19 @@ PhantomOptions phantom_options(const CaseConfig& config) {
 }
 
 // The image's geometry for the report, and its voxels that are not numbers (NaN, ±inf): the
-// extraction counts them as outside, which a user should know (a masked float map, a corrupt file).
-static nlohmann::json image_json(const Image& image) {
+// extraction counts them as outside, which a user should know (a masked float map, a corrupt
+// file), so a count above zero is also logged, naming `source`.
+static nlohmann::json image_json(const Image& image, const std::string& source, const Logger& logger) {
   const auto non_finite = static_cast<std::size_t>(
       std::count_if(image.values.begin(), image.values.end(), [](float value) { return !std::isfinite(value); }));
+  if (non_finite > 0) {
+    logger.warning(source + ": " + std::to_string(non_finite) + " voxels are not numbers (NaN or infinite); they count as outside");
+  }
   return {{"size", image.size},
           {"spacing_mm", {image.spacing.x, image.spacing.y, image.spacing.z}},
           {"origin_mm", {image.origin.x, image.origin.y, image.origin.z}},
           {"direction", image.direction},
           {"non_finite_voxels", non_finite}};
-}
-
-static void warn_of_non_finite_voxels(const nlohmann::json& image, const std::string& source, const Logger& logger) {
-  const std::size_t count = image["non_finite_voxels"].get<std::size_t>();
-  if (count > 0) logger.warning(source + ": " + std::to_string(count) + " voxels are not numbers (NaN or infinite); they count as outside");
 }
 
 ExtractionOptions extraction_options(const CaseConfig& config, const Image& image) {
@@ -718,8 +717,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       image = load_case_image(config);
       have_image = true;
       report["inputs"] = {{{"phantom", config.get_string("phantom.shape")}}};
-      read_stage["image"] = image_json(image);
-      warn_of_non_finite_voxels(read_stage["image"], image_source(config), logger);
+      read_stage["image"] = image_json(image, image_source(config), logger);
     } else if (const SliceInputKind slice_kind =
                    slice_input_kind(config.get_string("input_kind"), resolve_path(config, config.get_string("input")));
                slice_kind != SliceInputKind::kNone) {
@@ -736,8 +734,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       image = std::move(prepared.image);
       slice_inside = std::move(prepared.inside);
       have_image = true;
-      read_stage["image"] = image_json(image);
-      warn_of_non_finite_voxels(read_stage["image"], image_source(config), logger);
+      read_stage["image"] = image_json(image, image_source(config), logger);
       read_stage[slice_kind == SliceInputKind::kContours ? "contours" : "slices"] = prepared.report;
     } else {
       const std::filesystem::path input = resolve_path(config, config.get_string("input"));
@@ -765,8 +762,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         have_image = true;
       }
       if (have_image) {
-        read_stage["image"] = image_json(image);
-        warn_of_non_finite_voxels(read_stage["image"], image_source(config), logger);
+        read_stage["image"] = image_json(image, image_source(config), logger);
       } else if (as_points) {
         points = read_point_cloud(input);
         have_points = true;

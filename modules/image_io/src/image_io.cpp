@@ -123,8 +123,9 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
   if (!io) {
     throw Error(name + ": not an image format anatomesh can read (supported: " + kSupportedFormats + ")");
   }
-  if (image_extension(path) == ".mhd") require_meta_data_file(path, name);
-  if (image_extension(path) == ".png") check_png_structure(path, name);
+  const std::string extension = image_extension(path);
+  if (extension == ".mhd") require_meta_data_file(path, name);
+  if (extension == ".png") check_png_structure(path, name);
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();
@@ -132,7 +133,7 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
     throw Error(name + ": cannot read the image header: " + itk_message(exception));
   }
   check_image_information(*io, name);
-  if (const std::string extension = image_extension(path); extension == ".nii" || extension == ".nii.gz") {
+  if (extension == ".nii" || extension == ".nii.gz") {
     check_nifti_data_length(path, io->GetImageSizeInBytes(), name);
   }
   auto reader = itk::ImageFileReader<FloatImage>::New();
@@ -150,7 +151,6 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
                 complaints.substr(0, complaints.find('\n')) + ")");
   }
   Image image = from_itk(*reader->GetOutput());
-  const std::string extension = image_extension(path);
   if (extension == ".mhd" || extension == ".mha") {
     if (auto voxels = read_compressed_meta_voxels(path, image.voxel_count())) image.values = std::move(*voxels);
   }

@@ -262,9 +262,7 @@ Slice read_itk_slice(const fs::path& file) {
     throw Error(file.string() + ": not a 2D image format anatomesh can read (PNG, TIFF, JPEG, BMP); for headerless files "
                 "give the raw slice size (slices.raw_size)");
   }
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".png") check_png_structure(file, file.string());
+  if (image_extension(file) == ".png") check_png_structure(file, file.string());
   // A palette image's pixels are its indices, the labels of a label map: expanded to RGB they
   // came out as luminance (labels 1 and 2 as 182.4 and 18.4).
   io->SetExpandRGBPalette(false);

@@ -32,31 +32,42 @@ constexpr double kNotFound = std::numeric_limits<double>::infinity();
 
 Point to_point(const Vector3& p) { return {p.x, p.y, p.z}; }
 
-// One surface ready for the queries: its live triangles in CGAL's form, their vertex slots in
-// the same order, and the unit outward (area-weighted) normal of each vertex slot.
+// One surface ready for the queries: its live triangles in CGAL's form and their vertex slots in
+// the same order.
 struct RaySurface {
   std::vector<Triangle> triangles;
   std::vector<TriangleVertices> vertices;
-  std::vector<Vector3> normals;
 
-  explicit RaySurface(const SurfaceMesh& mesh) : normals(mesh.vertex_slot_count(), Vector3{}) {
+  explicit RaySurface(const SurfaceMesh& mesh) {
     triangles.reserve(mesh.triangle_count());
     vertices.reserve(mesh.triangle_count());
     for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
       if (!mesh.is_triangle_alive(TriangleId(t))) continue;
       const TriangleVertices v = mesh.triangle(TriangleId(t));
-      const Vector3 &a = mesh.position(VertexId(v[0])), &b = mesh.position(VertexId(v[1])), &c = mesh.position(VertexId(v[2]));
-      triangles.emplace_back(to_point(a), to_point(b), to_point(c));
+      triangles.emplace_back(to_point(mesh.position(VertexId(v[0]))), to_point(mesh.position(VertexId(v[1]))),
+                             to_point(mesh.position(VertexId(v[2]))));
       vertices.push_back(v);
-      const Vector3 twice_area_normal = cross(b - a, c - a);
-      for (std::uint32_t w : v) normals[w] += twice_area_normal;
-    }
-    for (Vector3& n : normals) {
-      const double length = norm(n);
-      n = length > 0.0 ? n / length : Vector3{};
     }
   }
 };
+
+// The unit outward (area-weighted) normal of each vertex slot, zero where there is none. Only the
+// first surface's are needed: both rays of a vertex go along them.
+std::vector<Vector3> unit_vertex_normals(const SurfaceMesh& mesh) {
+  std::vector<Vector3> normals(mesh.vertex_slot_count(), Vector3{});
+  for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
+    if (!mesh.is_triangle_alive(TriangleId(t))) continue;
+    const TriangleVertices v = mesh.triangle(TriangleId(t));
+    const Vector3 &a = mesh.position(VertexId(v[0])), &b = mesh.position(VertexId(v[1])), &c = mesh.position(VertexId(v[2]));
+    const Vector3 twice_area_normal = cross(b - a, c - a);
+    for (std::uint32_t w : v) normals[w] += twice_area_normal;
+  }
+  for (Vector3& n : normals) {
+    const double length = norm(n);
+    n = length > 0.0 ? n / length : Vector3{};
+  }
+  return normals;
+}
 
 // The distance from vertex v of `surface` along -outward to the nearest triangle not at v,
 // within `reach`; kNotFound when there is none.
@@ -112,6 +123,7 @@ ThicknessReport measure_thickness_kept(const SurfaceMesh& before, const SurfaceM
   report.search_mm = options.search_mm > 0.0 ? options.search_mm : 8.0 * mean_edge_length(before);
   if (!(report.search_mm > 0.0)) return report;
   const RaySurface first(before), second(after);
+  const std::vector<Vector3> outward = unit_vertex_normals(before);
   Tree first_tree(first.triangles.begin(), first.triangles.end());
   Tree second_tree(second.triangles.begin(), second.triangles.end());
   // CGAL builds lazily, and that is not thread-safe: both trees are built before the queries.
@@ -123,10 +135,10 @@ ThicknessReport measure_thickness_kept(const SurfaceMesh& before, const SurfaceM
     std::vector<Tree::Intersection_and_primitive_id<Segment>::Type> hits;
     for (std::uint32_t v = range.begin(); v != range.end(); ++v) {
       if (!before.is_vertex_alive(VertexId(v))) continue;
-      width_before[v] = far_side(first, first_tree, v, before.position(VertexId(v)), first.normals[v], report.search_mm, hits);
+      width_before[v] = far_side(first, first_tree, v, before.position(VertexId(v)), outward[v], report.search_mm, hits);
       // Only where a thin part was: elsewhere nothing is promised.
       if (width_before[v] < kNotFound) {
-        width_after[v] = far_side(second, second_tree, v, after.position(VertexId(v)), first.normals[v], report.search_mm, hits);
+        width_after[v] = far_side(second, second_tree, v, after.position(VertexId(v)), outward[v], report.search_mm, hits);
       }
     }
   });
@@ -135,7 +147,7 @@ ThicknessReport measure_thickness_kept(const SurfaceMesh& before, const SurfaceM
   const double allowed = report.bound * (1.0 + 1e-6);
   for (std::uint32_t v = 0; v < vertex_slots; ++v) {
     if (!(width_before[v] < kNotFound)) continue;
-    const double inward = -dot(after.position(VertexId(v)) - before.position(VertexId(v)), first.normals[v]);
+    const double inward = -dot(after.position(VertexId(v)) - before.position(VertexId(v)), outward[v]);
     const double inward_ratio = inward / width_before[v];
     if (inward_ratio > allowed) ++report.vertices_over_bound;
     if (inward_ratio > report.max_inward_ratio) {
