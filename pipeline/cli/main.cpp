@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -249,17 +251,25 @@ int info_command(const std::string& path) {
   if (info.is_null() && kinds.image) {
     try {
       const Image image = read_image(file);
-      float low = image.values.empty() ? 0.0f : image.values[0];
-      float high = low;
+      // The range of the voxels that are numbers; the others are counted apart (a NaN would
+      // otherwise stick to the range's first end).
+      float low = std::numeric_limits<float>::infinity(), high = -low;
+      std::size_t non_finite = 0;
       for (float value : image.values) {
+        if (!std::isfinite(value)) {
+          ++non_finite;
+          continue;
+        }
         low = std::min(low, value);
         high = std::max(high, value);
       }
+      if (low > high) low = high = 0.0f;
       const Vector3 far = image.index_to_physical({double(image.size[0] - 1), double(image.size[1] - 1), double(image.size[2] - 1)});
       info = {{"file", path}, {"kind", "image"}, {"size", image.size},
               {"spacing_mm", {image.spacing.x, image.spacing.y, image.spacing.z}},
               {"origin_mm", {image.origin.x, image.origin.y, image.origin.z}}, {"direction", image.direction},
-              {"far_corner_mm", {far.x, far.y, far.z}}, {"value_range", {low, high}}};
+              {"far_corner_mm", {far.x, far.y, far.z}}, {"value_range", {low, high}},
+              {"non_finite_voxels", non_finite}};
     } catch (const Error& error) {
       errors.push_back(error.what());
     }
@@ -503,7 +513,9 @@ int main(int argc, char** argv) {
       }
       ExtractionReport extraction;
       const SurfaceMesh mesh = extract_case_surface(image, options, config, &extraction, logger);
-      nlohmann::json report{{"extraction", to_json(extraction)}, {"checks", surface_checks_json(mesh)}};
+      nlohmann::json report{{"image", image_json(image, surface_input, logger)},
+                            {"extraction", to_json(extraction)},
+                            {"checks", surface_checks_json(mesh)}};
       const LabelBoundaryDistance distance = measure_label_boundary_distance(mesh, image, options);
       report["label_boundary_distance"] = {{"max_mm", distance.max_distance_mm}, {"mean_mm", distance.mean_distance_mm},
                                            {"bound_mm", 0.5 * image.voxel_diagonal()}, {"vertices_over_bound", distance.vertices_over_bound}};

@@ -117,10 +117,9 @@ PhantomOptions phantom_options(const CaseConfig& config) {
   return options;
 }
 
-// The image's geometry for the report, and its voxels that are not numbers (NaN, ±inf): the
-// extraction counts them as outside, which a user should know (a masked float map, a corrupt
-// file), so a count above zero is also logged, naming `source`.
-static nlohmann::json image_json(const Image& image, const std::string& source, const Logger& logger) {
+// A user should know of voxels that are not numbers (a masked float map, a corrupt file): the
+// extraction counts them as outside.
+nlohmann::json image_json(const Image& image, const std::string& source, const Logger& logger) {
   const auto non_finite = static_cast<std::size_t>(
       std::count_if(image.values.begin(), image.values.end(), [](float value) { return !std::isfinite(value); }));
   if (non_finite > 0) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -56,6 +57,34 @@ TEST(Cli, OneShotChainPhantomSurfaceSmoothVolumeInfo) {
   result = run_cli("info sphere.nii.gz", folder.path());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("\"image\""), std::string::npos) << result.output;
+}
+
+// Voxels that are not numbers count as outside: `surface` warns and reports how many, and `info`
+// counts them apart from the range of the others (a NaN first voxel made the range NaN).
+TEST(Cli, NonFiniteVoxelsAreReportedBySurfaceAndInfo) {
+  TemporaryDirectory folder;
+  std::string voxels;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        float value = (i > 1 && i < 6 && j > 1 && j < 6 && k > 1 && k < 6) ? 1.0f : 0.0f;
+        if (k == 0 && j == 0 && i < 3) value = std::numeric_limits<float>::quiet_NaN();
+        voxels.append(reinterpret_cast<const char*>(&value), sizeof value);
+      }
+  write_text_file(folder / "f.raw", voxels);
+  write_text_file(folder / "f.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\n"
+                                     "BinaryDataByteOrderMSB = False\nElementDataFile = f.raw\n");
+  CommandResult result = run_cli("surface f.mhd -o f.stl --threshold 0.5 --report surface.json", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("3 voxels are not numbers"), std::string::npos) << result.output;
+  const nlohmann::json report = nlohmann::json::parse(read_text_file(folder / "surface.json"));
+  EXPECT_EQ(report["image"]["non_finite_voxels"].get<std::size_t>(), 3u);
+  result = run_cli("info f.mhd", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json info = nlohmann::json::parse(result.output);
+  EXPECT_EQ(info["non_finite_voxels"].get<std::size_t>(), 3u);
+  EXPECT_EQ(info["value_range"][0].get<float>(), 0.0f);
+  EXPECT_EQ(info["value_range"][1].get<float>(), 1.0f);
 }
 
 TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {

@@ -1551,6 +1551,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   std::array<double, 4> pass_seconds{};
   int iteration = 0;
   for (; iteration < options.iterations; ++iteration) {
+    const Stopwatch iteration_watch;
     // Collapses that make edges between √2 and 1.6 let the sizes settle in the first rounds; later
     // they only feed the split pass, edge for edge (measured: ~350 splits and 350 collapses per
     // round on Nefertiti), so the guard tightens to √2.
@@ -1569,13 +1570,14 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
     pass_seconds[3] += watch.seconds();
     logger.debug("remesh: iteration " + std::to_string(iteration + 1) + ": " + std::to_string(splits) + " splits, " +
                  std::to_string(collapses) + " collapses, " + std::to_string(flips) + " flips, " + std::to_string(relocations) +
-                 " relocations, " + std::to_string(mesh.triangle_count()) + " triangles");
+                 " relocations, " + std::to_string(mesh.triangle_count()) + " triangles, " + std::to_string(iteration_watch.seconds()) + " s");
     if (splits + collapses + flips == 0) {
       ++iteration;
       break;
     }
   }
   remesher.collapse_long_edge = kRepairCollapseLongEdge;
+  const Stopwatch polish_watch;
   // The polish: repair rounds until one repairs nothing, then a collapse, a split, a flip and a
   // relocation pass over what changed, and again until neither the repairs, the collapses nor the
   // flips change anything (four cycles at most: every surface measured had settled by the
@@ -1623,7 +1625,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   }
   remesher.set_quality_floor(options.min_quality);
   static constexpr const char* kOperationNames[4] = {"split", "collapse", "flip", "relocation"};
-  logger.debug("remesh: setup " + std::to_string(setup_seconds) + " s, passes: split " + std::to_string(pass_seconds[0]) + " s, collapse " +
+  logger.debug("remesh: setup " + std::to_string(setup_seconds) + " s, polish " + std::to_string(polish_watch.seconds()) + " s, passes: split " + std::to_string(pass_seconds[0]) + " s, collapse " +
                std::to_string(pass_seconds[1]) + " s, flip " + std::to_string(pass_seconds[2]) + " s, relocation " +
                std::to_string(pass_seconds[3]) + " s");
   for (int operation = 0; operation < 4; ++operation) {

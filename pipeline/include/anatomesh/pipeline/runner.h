@@ -56,6 +56,10 @@ PhantomOptions phantom_options(const CaseConfig& config);
 ExtractionOptions extraction_options(const CaseConfig& config, const Image& image);
 // What a case's image is called in messages: its input file, or "the sphere phantom".
 std::string image_source(const CaseConfig& config);
+// The image's geometry for a report (size, spacing, origin, direction) and its count of voxels
+// that are not numbers (NaN, ±inf), which the extraction counts as outside: a count above zero
+// is also logged as a warning naming `source`.
+nlohmann::json image_json(const Image& image, const std::string& source, const Logger& logger);
 // extract_surface, its errors prefixed with image_source(config).
 SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& options, const CaseConfig& config,
                                  ExtractionReport* report, const Logger& logger);
