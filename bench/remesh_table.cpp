@@ -5,7 +5,7 @@
 // quality, self-intersections, per-label area change.
 // Usage: remesh_table RELATIVE_EPSILON FILE...   (images become surfaces as in simplify_table)
 // ANISOTROPIC=1 remeshes in the anisotropic metric; CORNER_PROXIMITY=1 bounds corner sizes (remesh.corner_proximity); GEOMETRIC=0 remeshes the input as it is;
-// SAVE=DIR writes DIR/<argument index>.mesh and .sol. DIAGNOSE_LENGTHS=1 counts the edges shorter
+// SAVE=DIR writes DIR/<argument index>.mesh and .sol, and the geometric mesh as DIR/<argument index>.geometric.mesh. DIAGNOSE_LENGTHS=1 counts the edges shorter
 // than 1/√2 or longer than √2 in the output metric by the tags of their ends (s smooth, l on a
 // feature line, c corner, j corner where three or more feature lines meet) and the edge's own
 // kind (plain, ridge, label interface, boundary). DIAGNOSE_QUALITY=1 lists the triangles below
@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
       if (const char* angle = std::getenv("SIMPLIFY_NORMAL_ANGLE")) simplify_options.normal_angle_deg = std::atof(angle);
       if (const char* floor = std::getenv("SIMPLIFY_MIN_QUALITY")) simplify_options.min_quality = std::atof(floor);
       if (geometric) simplify(mesh, simplify_options);
+      if (const char* save = std::getenv("SAVE")) write_surface(mesh, std::string(save) + "/" + std::to_string(i) + ".geometric.mesh");
       mesh.compact();
       const SurfaceMesh input = mesh;
       const SurfaceCheckReport input_check = check_surface(input);

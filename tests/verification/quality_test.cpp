@@ -185,18 +185,40 @@ TEST(Hausdorff, MatchesBruteForceOnABumpySphere) {
     const Vector3 p = bumpy.position(VertexId(v));
     bumpy.set_position(VertexId(v), (1.0 + 0.03 * std::sin(3.0 * p.x) * std::cos(2.0 * p.y)) * p);
   }
-  const double spacing = 0.7;
-  const HausdorffReport report = measure_hausdorff(sphere, bumpy, {.sample_spacing_mm = spacing, .tolerance_mm = 0.2});
+  // Spacings finer than both sides' edges (1.3 and 2.6 mm: the samples measured in tiles), between
+  // them, and coarser than both (each sample by the tree's search).
+  for (const double spacing : {0.25, 0.7, 2.0, 3.0}) {
+    const HausdorffReport report = measure_hausdorff(sphere, bumpy, {.sample_spacing_mm = spacing, .tolerance_mm = 0.2});
+    double sum = 0.0;
+    std::size_t count = 0;
+    const double forward = brute_force_side(sphere, bumpy, spacing, sum, count);
+    const double backward = brute_force_side(bumpy, sphere, spacing, sum, count);
+    ASSERT_EQ(report.sample_spacing_mm, spacing);
+    EXPECT_EQ(report.sample_count, count) << spacing;
+    EXPECT_NEAR(report.from_first_max_mm, forward, 1e-9) << spacing;
+    EXPECT_NEAR(report.from_second_max_mm, backward, 1e-9) << spacing;
+    EXPECT_NEAR(report.mean_mm, sum / static_cast<double>(count), 1e-9) << spacing;
+    EXPECT_GT(report.max_mm, 0.1) << spacing;  // the bumps are up to 0.3 mm
+  }
+}
+
+// Far apart surfaces: a tile's box, grown by its distance to the other surface, meets hundreds of
+// the fine sphere's triangles, and the tile's samples go to the tree's search one by one. Either
+// way the figures are brute force's.
+TEST(Hausdorff, MatchesBruteForceBetweenFarApartSurfaces) {
+  const SurfaceMesh fine = testing::make_icosphere(4, 10.0);
+  const SurfaceMesh coarse = testing::make_icosphere(0, 15.0);
+  const double spacing = 0.5;
+  const HausdorffReport report = measure_hausdorff(coarse, fine, {.sample_spacing_mm = spacing});
   double sum = 0.0;
   std::size_t count = 0;
-  const double forward = brute_force_side(sphere, bumpy, spacing, sum, count);
-  const double backward = brute_force_side(bumpy, sphere, spacing, sum, count);
-  ASSERT_EQ(report.sample_spacing_mm, spacing);
+  const double forward = brute_force_side(coarse, fine, spacing, sum, count);
+  const double backward = brute_force_side(fine, coarse, spacing, sum, count);
   EXPECT_EQ(report.sample_count, count);
   EXPECT_NEAR(report.from_first_max_mm, forward, 1e-9);
   EXPECT_NEAR(report.from_second_max_mm, backward, 1e-9);
   EXPECT_NEAR(report.mean_mm, sum / static_cast<double>(count), 1e-9);
-  EXPECT_GT(report.max_mm, 0.1);  // the bumps are up to 0.3 mm
+  EXPECT_GT(report.max_mm, 4.0);  // the icosahedron's corners are 5 mm out
 }
 
 }  // namespace
