@@ -11,7 +11,7 @@
 // kind (plain, ridge, label interface, boundary). DIAGNOSE_QUALITY=1 lists the triangles below
 // 0.3: their vertex and edge tags, edge lengths in mm and in the output metric, and centres.
 // NORMAL_ANGLE=A sets the remesher's normal cone (default 45°), MIN_QUALITY=Q its quality floor (0.3).
-// SIMPLIFY_NORMAL_ANGLE=A and SIMPLIFY_MIN_QUALITY=Q set the geometric mesh's θ and quality floor.
+// SIMPLIFY_NORMAL_ANGLE=A, SIMPLIFY_MIN_QUALITY=Q and SIMPLIFY_RIDGE_ANGLE=A set the geometric mesh's θ, quality floor and ridge angle.
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
       SimplifyOptions simplify_options{.hausdorff_relative = relative};
       if (const char* angle = std::getenv("SIMPLIFY_NORMAL_ANGLE")) simplify_options.normal_angle_deg = std::atof(angle);
       if (const char* floor = std::getenv("SIMPLIFY_MIN_QUALITY")) simplify_options.min_quality = std::atof(floor);
+      if (const char* ridge = std::getenv("SIMPLIFY_RIDGE_ANGLE")) simplify_options.ridge_angle_deg = std::atof(ridge);
       if (geometric) simplify(mesh, simplify_options);
       if (const char* save = std::getenv("SAVE")) write_surface(mesh, std::string(save) + "/" + std::to_string(i) + ".geometric.mesh");
       mesh.compact();

@@ -202,6 +202,24 @@ TEST(Hausdorff, MatchesBruteForceOnABumpySphere) {
   }
 }
 
+// Zero-area triangles (collinear corners, as marching cubes can make) are measured too: a sample
+// on one is at its segment's distance, never NaN, and the tiled and untiled paths agree with
+// brute force.
+TEST(Hausdorff, DegenerateTrianglesAreMeasured) {
+  std::vector<Vector3> positions = {{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}, {1, 1, 0.5}, {2, 2, 0.5}, {3, 3, 0.5}};
+  const SurfaceMesh flawed = SurfaceMesh::from_triangles(positions, {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}});
+  const SurfaceMesh square = SurfaceMesh::from_triangles({{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}}, {{0, 1, 2}, {0, 2, 3}});
+  for (const double spacing : {0.1, 10.0}) {
+    const HausdorffReport report = measure_hausdorff(flawed, square, {.sample_spacing_mm = spacing});
+    EXPECT_NEAR(report.from_first_max_mm, 0.5, 1e-12) << spacing;   // the segment lies 0.5 above the square
+    EXPECT_NEAR(report.from_second_max_mm, 0.0, 1e-12) << spacing;  // the square is part of both
+    EXPECT_TRUE(std::isfinite(report.mean_mm)) << spacing;
+    const HausdorffReport backward = measure_hausdorff(square, flawed, {.sample_spacing_mm = spacing});
+    EXPECT_NEAR(backward.from_second_max_mm, 0.5, 1e-12) << spacing;
+    EXPECT_TRUE(std::isfinite(backward.mean_mm)) << spacing;
+  }
+}
+
 // Far apart surfaces: a tile's box, grown by its distance to the other surface, meets hundreds of
 // the fine sphere's triangles, and the tile's samples go to the tree's search one by one. Either
 // way the figures are brute force's.
