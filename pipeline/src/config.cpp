@@ -97,7 +97,7 @@ void apply_map(CaseConfig& config, const YAML::Node& map, std::string_view secti
     }
     const KeyDescriptor* key = find_key(section, name);
     if (!key) throw Error(where + ": " + unknown_key_message(section, name));
-    config.set(*key, parse_scalar_text(*key, scalar_elements(value_node, where, key->qualified_name()), where), true);
+    config.set(*key, parse_scalar_text(*key, scalar_elements(value_node, where, key->qualified_name()), where), true, where);
   }
 }
 
@@ -114,10 +114,20 @@ bool CaseConfig::is_set(std::string_view qualified_name) const {
   return found != explicit_.end() && found->second;
 }
 
-void CaseConfig::set(const KeyDescriptor& key, Value value, bool explicitly) {
+void CaseConfig::set(const KeyDescriptor& key, Value value, bool explicitly, std::string origin) {
   const std::string name = key.qualified_name();
   values_[name] = std::move(value);
   explicit_[name] = explicitly;
+  if (origin.empty()) {
+    origins_.erase(name);
+  } else {
+    origins_[name] = std::move(origin);
+  }
+}
+
+std::string CaseConfig::origin_or(std::string_view qualified_name, const std::string& fallback) const {
+  const auto found = origins_.find(qualified_name);
+  return found == origins_.end() ? fallback : found->second;
 }
 
 bool CaseConfig::has_value(std::string_view name) const { return !std::holds_alternative<std::monostate>(value(name)); }
@@ -196,31 +206,31 @@ void finalize_case(CaseConfig& config, const std::string& where) {
     throw Error(where + ": give exactly one of 'input' (a file) and 'phantom.shape' (a synthetic label map)");
   }
   if (config.has_value("surface.labels") && config.has_value("surface.threshold")) {
-    throw Error(where + ": give either surface.labels (label map) or surface.threshold (grey image), not both");
+    throw Error(config.origin_or("surface.threshold", where) + ": give either surface.labels (label map) or surface.threshold (grey image), not both");
   }
   if (config.is_set("surface.inside") && !config.has_value("surface.threshold")) {
-    throw Error(where + ": surface.inside applies only with surface.threshold");
+    throw Error(config.origin_or("surface.inside", where) + ": surface.inside applies only with surface.threshold");
   }
   if (!(config.get_real("smooth.mu") < -config.get_real("smooth.lambda"))) {
-    throw Error(where + ": smooth.mu (" + format_value(config.value("smooth.mu")) + ") must be below -smooth.lambda (" +
+    throw Error(config.origin_or("smooth.mu", where) + ": smooth.mu (" + format_value(config.value("smooth.mu")) + ") must be below -smooth.lambda (" +
                 format_value(config.value("smooth.lambda")) + "), or the surface shrinks");
   }
   if (config.get_real_list("phantom.spacing").size() != 3) {
-    throw Error(where + ": phantom.spacing needs three values (i, j, k), got " + format_value(config.value("phantom.spacing")));
+    throw Error(config.origin_or("phantom.spacing", where) + ": phantom.spacing needs three values (i, j, k), got " + format_value(config.value("phantom.spacing")));
   }
   const auto stages = config.get_string_list("stages");
-  if (stages.empty()) throw Error(where + ": stages must list at least one stage");
+  if (stages.empty()) throw Error(config.origin_or("stages", where) + ": stages must list at least one stage");
   // Sections with a tolerance: never both keys; with size bounds: h_min at most h_max.
   for (const std::string section : {"simplify", "metric", "remesh"}) {
     if (config.is_set(section + ".hausdorff") && config.is_set(section + ".hausdorff_relative")) {
-      throw Error(where + ": give either " + section + ".hausdorff (mm) or " + section +
+      throw Error(config.origin_or(section + ".hausdorff_relative", where) + ": give either " + section + ".hausdorff (mm) or " + section +
                   ".hausdorff_relative (fraction of the bounding-box diagonal), not both");
     }
   }
   for (const std::string section : {"metric", "remesh"}) {
     const std::string h_min = section + ".h_min", h_max = section + ".h_max";
     if (config.has_value(h_min) && config.has_value(h_max) && config.get_real(h_min) > config.get_real(h_max)) {
-      throw Error(where + ": " + h_min + " (" + format_value(config.value(h_min)) + " mm) exceeds " + h_max + " (" +
+      throw Error(config.origin_or(h_min, where) + ": " + h_min + " (" + format_value(config.value(h_min)) + " mm) exceeds " + h_max + " (" +
                   format_value(config.value(h_max)) + " mm)");
     }
   }
@@ -232,7 +242,7 @@ void finalize_case(CaseConfig& config, const std::string& where) {
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const std::size_t position = static_cast<std::size_t>(std::find(order.begin(), order.end(), stages[i]) - order.begin());
     if (i > 0 && position <= last) {
-      throw Error(where + ": stages must be in the order " + order_text + ", each at most once; got " +
+      throw Error(config.origin_or("stages", where) + ": stages must be in the order " + order_text + ", each at most once; got " +
                   format_value(config.value("stages")));
     }
     last = position;

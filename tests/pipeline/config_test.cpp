@@ -120,6 +120,19 @@ TEST(Config, CrossKeyRules) {
   EXPECT_NE(error_of("").find("empty"), std::string::npos);
 }
 
+// A rule between keys names the line of the key it blames, as a single key's error does.
+TEST(Config, CrossKeyRulesNameTheLine) {
+  EXPECT_NE(error_of("input: a.nii\nstages: [volume, surface]\n").find("case.yaml:2: stages must be in the order"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nremesh:\n  h_max: 1\n  h_min: 2\n").find("case.yaml:4: remesh.h_min"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nsurface:\n  labels: [1]\n  threshold: 3\n").find("case.yaml:4:"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nsmooth:\n  lambda: 0.5\n  mu: -0.4\n").find("case.yaml:4:"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nsimplify:\n  hausdorff: 1\n  hausdorff_relative: 0.01\n").find("case.yaml:4:"), std::string::npos);
+  // In a batch, the line inside the case that gives the key (the case is invalid, the others run).
+  const Config batch = parse("cases:\n  - input: a.nii\n  - input: b.nii\n    stages: [volume, surface]\n");
+  ASSERT_EQ(batch.cases.size(), 2u);
+  EXPECT_NE(batch.cases[1].invalid.find("case.yaml:4: stages must be in the order"), std::string::npos) << batch.cases[1].invalid;
+}
+
 TEST(Config, BatchAppliesTopLevelDefaultsAndChecksNames) {
   const Config config = parse(
       "smooth: {iterations: 7}\n"

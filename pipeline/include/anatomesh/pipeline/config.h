@@ -18,7 +18,11 @@ class CaseConfig {
  public:
   const Value& value(std::string_view qualified_name) const;
   bool is_set(std::string_view qualified_name) const;  // given explicitly (not a default)
-  void set(const KeyDescriptor& key, Value value, bool explicitly);
+  // `origin`: where the value was given ("file:line"), for the messages of the rules that
+  // compare keys; empty for defaults, flags and values set by the program.
+  void set(const KeyDescriptor& key, Value value, bool explicitly, std::string origin = {});
+  // Where a key was given, or `fallback` when it was not given in a file.
+  std::string origin_or(std::string_view qualified_name, const std::string& fallback) const;
 
   bool get_bool(std::string_view name) const;
   std::int64_t get_integer(std::string_view name) const;
@@ -42,6 +46,7 @@ class CaseConfig {
  private:
   std::map<std::string, Value, std::less<>> values_;
   std::map<std::string, bool, std::less<>> explicit_;
+  std::map<std::string, std::string, std::less<>> origins_;
 };
 
 struct Config {
