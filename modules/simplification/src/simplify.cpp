@@ -95,9 +95,12 @@ struct Candidate {
 // the measured distance, and it was 29% of the points on the MNI brain at 0.1%. The remesher
 // samples every edge again: there, skipping the old ones raised the measured distance of the frog
 // liver at 0.1% from 0.93 ε to 1.00 ε. `masks[k]` gets bit i for the edge opposite corner i of
-// changed[k]; `edges` is scratch; `moved` matches no vertex for a flip.
-void new_edges_to_sample(const std::vector<Candidate>& changed, std::uint32_t moved, std::vector<std::uint8_t>& masks,
-                         std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+// changed[k]; `edges` is scratch; `moved` matches no vertex for a flip. A collapse's survivor is
+// not moved: its edges to the two apexes of the removed triangles (`kept`) were in the mesh
+// before, with both ends in place, and are not sampled again unless two changed triangles share
+// them (measured in docs/benchmarks.md, nineteenth session).
+void new_edges_to_sample(const std::vector<Candidate>& changed, std::uint32_t moved, std::array<std::uint32_t, 2> kept,
+                         std::vector<std::uint8_t>& masks, std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
   edges.clear();
   for (const Candidate& k : changed) {
     for (int corner = 0; corner < 3; ++corner) {
@@ -114,7 +117,10 @@ void new_edges_to_sample(const std::vector<Candidate>& changed, std::uint32_t mo
       shared = true;
       if (other < e) first = false;
     }
-    if (first && (shared || edge.first == moved || edge.second == moved)) masks[e / 3] |= static_cast<std::uint8_t>(1u << (e % 3));
+    const bool at_moved = edge.first == moved || edge.second == moved;
+    const std::uint32_t other_end = edge.first == moved ? edge.second : edge.first;
+    const bool existed = at_moved && (other_end == kept[0] || other_end == kept[1]);
+    if (first && (shared || (at_moved && !existed))) masks[e / 3] |= static_cast<std::uint8_t>(1u << (e % 3));
   }
 }
 
@@ -168,7 +174,8 @@ class Simplifier {
   bool normal_cone_holds(VertexId v, const Vector3& unit_normal) const;
   // `moved` is the vertex the change moves or makes (none for a flip): only new edges are
   // sampled besides the interiors (new_edges_to_sample).
-  bool check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved);
+  bool check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved,
+                              std::array<std::uint32_t, 2> kept = {kNone, kNone});
   // The first triangle within ε of p among `changed` (the one at index `own` first), then
   // `neighbours`; kNone when there is none. Needs prepared_changed_ for `changed`.
   std::uint32_t covering_triangle(const Vector3& p, std::size_t own, const std::vector<Candidate>& changed,
@@ -686,8 +693,8 @@ bool Simplifier::normal_cone_holds(VertexId v, const Vector3& unit_normal) const
   return dot(unit_normal, vertex_normal_[v.index()]) >= cos_cone_;
 }
 
-bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved) {
-  new_edges_to_sample(changed, moved, edge_masks_, edge_scratch_);
+bool Simplifier::check_surface_envelope(const std::vector<Candidate>& changed, std::uint32_t moved, std::array<std::uint32_t, 2> kept) {
+  new_edges_to_sample(changed, moved, kept, edge_masks_, edge_scratch_);
   for (std::size_t index = 0; index < changed.size(); ++index) {
     const Candidate& k = changed[index];
     const double longest = std::sqrt(std::max({squared_norm(k.points[1] - k.points[0]), squared_norm(k.points[2] - k.points[1]),
@@ -861,7 +868,11 @@ bool Simplifier::try_collapse(Corner c, bool merge_ridge_lines) {
   gather_ball(b, neighbour_triangles_);
   std::erase_if(neighbour_triangles_, [&](std::uint32_t t) { return TriangleId(t) == t0 || TriangleId(t) == t1; });
   if (!check_input_envelope(ball_, changed_, neighbour_triangles_)) return false;
-  if (!check_surface_envelope(changed_, b.index())) return false;
+  {
+    // The survivor b stays where it is: its edges to the apexes of t0 and t1 are old.
+    const std::uint32_t apex = mesh_.vertex(c).index(), other_apex = o.valid() ? mesh_.vertex(o).index() : kNone;
+    if (!check_surface_envelope(changed_, b.index(), {apex, other_apex})) return false;
+  }
   if (!check_self_intersection(changed_, ball_)) return false;
   commit_samples();
   update_grid(changed_, t0, t1);
