@@ -160,17 +160,38 @@ struct TileMeasure {
     points.push_back(p);
   }
 
+  // Each sample of the tile by the tree's search, the first from `hint` (the first sample's
+  // closest point); empties the tile.
+  void measure_each(Point_and_primitive_id hint) {
+    for (const Point& p : points) {
+      hint = tree.closest_point_and_primitive(p, hint);
+      measured(p, std::sqrt(CGAL::squared_distance(p, hint.first)));
+    }
+    last_nearest = static_cast<std::size_t>(hint.second - to.begin());
+    points.clear();
+  }
+
   void flush(double span) {
     if (points.empty()) return;
     const Point& first = points[0];
     // u: the distance to the last sample's nearest triangle when that is near (the tiles follow
     // each other over the surface); else the tree's exact nearest.
     double upper = has_nearest ? std::sqrt(CGAL::squared_distance(first, to[last_nearest])) : 0.0;
-    if (!has_nearest || upper > 2.0 * span) {
-      const Point_and_primitive_id nearest = tree.closest_point_and_primitive(first);
+    Point_and_primitive_id nearest;
+    bool searched = false;
+    if (!has_nearest || upper > span) {
+      nearest = tree.closest_point_and_primitive(first);
+      searched = true;
       last_nearest = static_cast<std::size_t>(nearest.second - to.begin());
       has_nearest = true;
       upper = std::sqrt(CGAL::squared_distance(first, nearest.first));
+    }
+    if (upper > span) {
+      // The other surface farther than the tile is wide: the grown box would meet many of its
+      // triangles for every sample (two spheres 2 mm apart at a spacing of 0.5 mm: 3.3 s in
+      // tiles, 2.2 s this way). Each sample by the tree's own search.
+      measure_each(nearest);
+      return;
     }
     double reach = 0.0;
     for (const Point& p : points) reach = std::max(reach, CGAL::squared_distance(first, p));
@@ -181,15 +202,9 @@ struct TileMeasure {
     found.clear();
     tree.all_intersected_primitives(box, std::back_inserter(found));
     if (found.size() > kMostCandidates) {
-      // A box that meets much of the surface (a tile over a fold, a far first guess): each sample
-      // by the tree's own search instead.
-      Point_and_primitive_id hint = tree.closest_point_and_primitive(first);
-      for (const Point& p : points) {
-        hint = tree.closest_point_and_primitive(p, hint);
-        measured(p, std::sqrt(CGAL::squared_distance(p, hint.first)));
-      }
-      last_nearest = static_cast<std::size_t>(hint.second - to.begin());
-      points.clear();
+      // A box that meets much of the surface (a tile over a fold): each sample by the tree's own
+      // search instead.
+      measure_each(searched ? nearest : tree.closest_point_and_primitive(first));
       return;
     }
     candidates.clear();
