@@ -208,6 +208,7 @@ void require_volume_output(const std::string& path) { require_output_format(path
 // extension none names tries all three.
 struct InfoKinds {
   bool surface = false, volume = false, image = false;
+  bool volume_first = false;  // Medit: the volume reader first (a surface is a volume without tetrahedra)
 };
 
 InfoKinds info_kinds(const std::filesystem::path& file) {
@@ -218,7 +219,8 @@ InfoKinds info_kinds(const std::filesystem::path& file) {
   const bool binary_medit = extension == ".meshb";
   const InfoKinds kinds{.surface = binary_medit || contains(supported_surface_extensions(), extension),
                         .volume = binary_medit || contains(supported_volume_extensions(), extension),
-                        .image = contains({".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".vtk"}, extension)};
+                        .image = contains({".nii", ".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".vtk"}, extension),
+                        .volume_first = binary_medit || extension == ".mesh"};
   if (!kinds.surface && !kinds.volume && !kinds.image) return {.surface = true, .volume = true, .image = true};
   return kinds;
 }
@@ -229,7 +231,7 @@ int info_command(const std::string& path) {
   const InfoKinds kinds = info_kinds(file);
   nlohmann::json info;
   std::vector<std::string> errors;
-  if (kinds.surface) {
+  const auto try_surface = [&] {
     try {
       const SurfaceMesh mesh = read_surface(file);
       const auto box = mesh.bounding_box();
@@ -239,14 +241,24 @@ int info_command(const std::string& path) {
     } catch (const Error& error) {
       errors.push_back(error.what());
     }
-  }
-  if (info.is_null() && kinds.volume) {
+  };
+  const auto try_volume = [&] {
     try {
       const TetMesh volume = read_volume(file);
       info = {{"file", path}, {"kind", "volume"}, {"quality", to_json(measure_tet_quality(volume))}, {"valid", volume.validate().empty()}};
     } catch (const Error& error) {
       errors.push_back(error.what());
     }
+  };
+  // A Medit file with tetrahedra is a volume: the surface reader takes its triangles alone and
+  // would report the volume's boundary as a surface. Without tetrahedra the volume reader
+  // refuses it and the surface reader follows.
+  if (kinds.volume_first) {
+    if (kinds.volume) try_volume();
+    if (info.is_null() && kinds.surface) try_surface();
+  } else {
+    if (kinds.surface) try_surface();
+    if (info.is_null() && kinds.volume) try_volume();
   }
   if (info.is_null() && kinds.image) {
     try {
@@ -275,6 +287,8 @@ int info_command(const std::string& path) {
     }
   }
   if (info.is_null()) {
+    // Both Medit readers parse the same way: one message, not the same twice.
+    errors.erase(std::unique(errors.begin(), errors.end()), errors.end());
     if (errors.size() == 1) throw Error(errors.front());
     std::string joined;
     for (const std::string& error : errors) joined += (joined.empty() ? "" : "; ") + error;

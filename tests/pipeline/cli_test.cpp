@@ -87,6 +87,21 @@ TEST(Cli, NonFiniteVoxelsAreReportedBySurfaceAndInfo) {
   EXPECT_EQ(info["value_range"][1].get<float>(), 1.0f);
 }
 
+// A Medit file holds a surface or a volume: `info` names a file with tetrahedra a volume (the
+// surface reader would take its boundary triangles alone and call it a surface).
+TEST(Cli, InfoTellsAMeditVolumeFromAMeditSurface) {
+  TemporaryDirectory folder;
+  ASSERT_EQ(run_cli("phantom sphere -o sphere.nii.gz --size 16 --spacing 1 1 1", folder.path()).exit_code, 0);
+  ASSERT_EQ(run_cli("surface sphere.nii.gz -o sphere.mesh --label 1", folder.path()).exit_code, 0);
+  ASSERT_EQ(run_cli("volume sphere.mesh -o ball.mesh", folder.path()).exit_code, 0);
+  CommandResult result = run_cli("info ball.mesh", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(nlohmann::json::parse(result.output)["kind"], "volume") << result.output;
+  result = run_cli("info sphere.mesh", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(nlohmann::json::parse(result.output)["kind"], "surface") << result.output;
+}
+
 TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {
   TemporaryDirectory folder;
   write_text_file(folder / "broken.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n");
