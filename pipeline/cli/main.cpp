@@ -18,6 +18,8 @@
 #include <string_view>
 #include <vector>
 
+#include <unistd.h>
+
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/image_io/image_io.h"
@@ -199,6 +201,17 @@ void require_output_format(const std::string& path, const std::vector<std::strin
     for (const std::string& name : supported) list += (list.empty() ? "" : ", ") + name;
     throw Error(path + ": unknown " + kind + " file extension '" + extension + "'; supported: " + list);
   }
+}
+// An OpenFOAM case folder: an existing folder (its polyMesh is replaced), or a new one in a folder
+// that exists and may be written.
+void require_openfoam_output(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    if (::access(path.c_str(), W_OK) != 0) throw Error(path + ": cannot write in the OpenFOAM case folder");
+    return;
+  }
+  if (std::filesystem::exists(path, error)) throw Error(path + ": is a file, not an OpenFOAM case folder");
+  require_writable_folder(path);
 }
 void require_surface_output(const std::string& path) { require_output_format(path, supported_surface_extensions(), "surface"); }
 void require_volume_output(const std::string& path) { require_output_format(path, supported_volume_extensions(), "volume"); }
@@ -488,6 +501,7 @@ int main(int argc, char** argv) {
     if (*volume) {
       require_volume_output(volume_output);
       require_output(volume_report);
+      if (volume_openfoam) require_openfoam_output(*volume_openfoam);
     }
     if (*phantom) {
       if (!parse_phantom_shape(phantom_name)) {

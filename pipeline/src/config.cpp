@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -193,10 +194,49 @@ CaseConfig default_case() {
 // where the remesher's support twists and its splits fold.
 constexpr double kRemeshedGeometricMinQuality = 0.5;
 
+// Gmsh 4.8 refuses a physical name longer than 252 characters (measured); a patch or zone name
+// is a word, not a sentence.
+constexpr std::size_t kLongestIdName = 128;
+
 // A file or folder name with no path in it: what a case's name and its outputs must be, so that
 // everything a case writes stays in its own folder.
 bool is_plain_name(const std::string& text) {
   return !text.empty() && text.find('/') == std::string::npos && text.find('\\') == std::string::npos && text != "." && text != "..";
+}
+
+std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, const std::string& key, const std::string& where) {
+  std::map<std::int32_t, std::string> names;
+  if (!config.has_value(key)) return names;
+  const std::string at = config.origin_or(key, where);
+  const std::string prefix = (at.empty() ? "" : at + ": ") + key;
+  std::set<std::string> seen;
+  for (const std::string& entry : config.get_string_list(key)) {
+    const auto equals = entry.find('=');
+    std::int32_t id = 0;
+    const char* begin = entry.data();
+    const auto parsed = std::from_chars(begin, begin + (equals == std::string::npos ? 0 : equals), id);
+    if (equals == std::string::npos || equals == 0 || parsed.ec != std::errc() || parsed.ptr != begin + equals ||
+        equals + 1 == entry.size()) {
+      throw Error(prefix + ": '" + entry + "' is not ID=NAME (an integer id, '=', a name), e.g. 2=inlet");
+    }
+    const std::string name = entry.substr(equals + 1);
+    const bool word = std::none_of(name.begin(), name.end(), [](unsigned char c) {
+      return c <= ' ' || c >= 127 || c == '"' || c == '\'' || c == '{' || c == '}' || c == '(' || c == ')' || c == ';' || c == '/' ||
+             c == '\\';
+    });
+    if (!word) {
+      throw Error(prefix + ": the name of id " + std::to_string(id) +
+                  " is not a word (letters, digits, '_', '-', '.'; no spaces, quotes, brackets, ';' or slashes): Gmsh and "
+                  "OpenFOAM would not read it back");
+    }
+    if (name.size() > kLongestIdName) {
+      throw Error(prefix + ": the name of id " + std::to_string(id) + " has " + std::to_string(name.size()) + " characters; at most " +
+                  std::to_string(kLongestIdName));
+    }
+    if (!names.emplace(id, name).second) throw Error(prefix + ": id " + std::to_string(id) + " is named twice");
+    if (!seen.insert(name).second) throw Error(prefix + ": the name '" + name + "' is given to two ids");
+  }
+  return names;
 }
 
 void finalize_case(CaseConfig& config, const std::string& where) {
@@ -247,6 +287,10 @@ void finalize_case(CaseConfig& config, const std::string& where) {
     }
     last = position;
   }
+  // Names of face ids and regions: checked here so that a name no format keeps fails before the
+  // meshing, not at the end of it.
+  parse_id_names(config, "volume.face_names", where);
+  parse_id_names(config, "volume.region_names", where);
   // A geometric mesh that this case remeshes gets the simplifier's higher shape floor unless the
   // config gives one (simplify.min_quality's description has the measurements).
   if (std::find(stages.begin(), stages.end(), "simplify") != stages.end() &&

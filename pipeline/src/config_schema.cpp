@@ -264,9 +264,13 @@ const std::vector<KeyDescriptor>& table() {
        "it, so they are remeshed with the wall.", ""},
       {"volume", "face_names", ValueType::kStringList, "", {}, 0, 0, {},
        "Names of boundary face ids as ID=NAME (e.g. [\"1=wall\", \"2=inlet\", \"3=outlet_1\"]): Gmsh physical "
-       "names and OpenFOAM patches (type wall when the name contains 'wall'). Unnamed ids are face_<id>.", "face_name"},
+       "names and OpenFOAM patches (type wall when the name contains 'wall'). Unnamed ids are face_<id>. A name is a word "
+       "(letters, digits, '_', '-', '.'; no spaces, quotes, brackets, ';' or slashes) of at most 128 characters, each "
+       "given to one id; checked before any meshing. Gmsh needs positive physical tags: face id 0 and below are written "
+       "as tags above the largest id, with their names.", "face_name"},
       {"volume", "region_names", ValueType::kStringList, "", {}, 0, 0, {},
-       "Names of regions as ID=NAME: Gmsh physical names and OpenFOAM cellZones. Unnamed regions are region_<id>.",
+       "Names of regions as ID=NAME: Gmsh physical names and OpenFOAM cellZones. Unnamed regions are region_<id>. Names "
+       "as for face_names; region 0 and below get Gmsh tags above the largest region, with their names.",
        "region_name"},
       // ----- reconstruct (point clouds) ---------------------------------------------------------
       {"reconstruct", "method", ValueType::kEnum, "", std::string("advancing-front"), 0, 0,

@@ -2,7 +2,6 @@
 #include "anatomesh/pipeline/runner.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -554,23 +553,6 @@ VolumeOptions volume_options(const CaseConfig& config) {
 namespace {
 
 // "ID=NAME" entries of a names key; the error names the key and the entry.
-std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, const std::string& key) {
-  std::map<std::int32_t, std::string> names;
-  if (!config.has_value(key)) return names;
-  for (const std::string& entry : config.get_string_list(key)) {
-    const auto equals = entry.find('=');
-    std::int32_t id = 0;
-    const char* begin = entry.data();
-    const auto parsed = std::from_chars(begin, begin + (equals == std::string::npos ? 0 : equals), id);
-    if (equals == std::string::npos || equals == 0 || parsed.ec != std::errc() || parsed.ptr != begin + equals ||
-        equals + 1 == entry.size()) {
-      throw Error(key + ": '" + entry + "' is not ID=NAME (an integer id, '=', a name), e.g. 2=inlet");
-    }
-    if (!names.emplace(id, entry.substr(equals + 1)).second) throw Error(key + ": id " + std::to_string(id) + " is named twice");
-  }
-  return names;
-}
-
 // Sizes at the vertex slots of `surface`: its first `metric_vertex_count` vertices from the
 // .sol (a scalar size, or the smallest size of a tensor), the others (cap
 // points) from their edge lengths.

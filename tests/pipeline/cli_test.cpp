@@ -102,6 +102,33 @@ TEST(Cli, InfoTellsAMeditVolumeFromAMeditSurface) {
   EXPECT_EQ(nlohmann::json::parse(result.output)["kind"], "surface") << result.output;
 }
 
+// Names that a format would not read back (a line break ends a Gmsh name, a space an OpenFOAM
+// word), a name given to two ids, and an OpenFOAM folder that cannot be one are refused before
+// TetGen runs, with no output written; `validate` finds the names too.
+TEST(Cli, VolumeNamesAndFoldersAreCheckedBeforeTheWork) {
+  TemporaryDirectory folder;
+  ASSERT_EQ(run_cli("phantom sphere -o sphere.nii.gz --size 12 --spacing 1 1 1", folder.path()).exit_code, 0);
+  ASSERT_EQ(run_cli("surface sphere.nii.gz -o sphere.vtp --label 1", folder.path()).exit_code, 0);
+  const std::vector<std::string> bad_flags = {"--face-name '1=a\nb'", "--face-name '1=my wall'", "--face-name 1=wall --face-name 2=wall",
+                                              "--region-name '1=blood;'", "--face-name 1=" + std::string(200, 'x')};
+  for (const std::string& flags : bad_flags) {
+    const CommandResult result = run_cli("volume sphere.vtp -o out.msh " + flags, folder.path());
+    EXPECT_EQ(result.exit_code, 1) << flags;
+    EXPECT_NE(result.output.find("volume."), std::string::npos) << result.output;
+    EXPECT_EQ(result.output.find("TetGen"), std::string::npos) << result.output;  // refused before meshing
+    EXPECT_FALSE(std::filesystem::exists(folder / "out.msh")) << flags;
+  }
+  write_text_file(folder / "a_file", "x");
+  CommandResult result = run_cli("volume sphere.vtp -o out.vtu --openfoam a_file", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("not an OpenFOAM case folder"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder / "out.vtu"));
+  write_text_file(folder / "names.yaml", "input: sphere.vtp\nstages: [volume]\nvolume:\n  face_names: [\"1=in let\"]\n");
+  result = run_cli("validate names.yaml", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("names.yaml:4: volume.face_names"), std::string::npos) << result.output;
+}
+
 TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {
   TemporaryDirectory folder;
   write_text_file(folder / "broken.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n");

@@ -63,6 +63,12 @@ Config parse_config_text(const std::string& text, const std::filesystem::path& s
 Config demo_config(const std::filesystem::path& output_directory);
 // Fills defaults and checks cross-key rules (input xor phantom, labels xor threshold, ...).
 void finalize_case(CaseConfig& config, const std::string& where);
+// The ID=NAME entries of `key` (volume.face_names, volume.region_names) as a map. A name is a word
+// that every format we write keeps as it is: letters, digits and punctuation other than quotes,
+// braces, parentheses, ';', '/' and '\\' (OpenFOAM's words; Gmsh's quoted names end at a quote or
+// a line break), at most 128 characters; each id and each name once. Throws Error naming the
+// key's file and line, or `where` when it came from the command line.
+std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, const std::string& key, const std::string& where = "");
 // A case with every key at its default (for one-shot subcommands to fill from flags).
 CaseConfig default_case();
 
