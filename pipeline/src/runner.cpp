@@ -905,6 +905,22 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       std::filesystem::remove_all(written, ignored);  // no half set of outputs from a failed case
     }
     result.outputs.clear();
+    // Nor a previous run's meshes beside this run's failed report: they would pass for its
+    // results (a re-run that failed left volume.vtu of the run before, with a report saying
+    // there are no outputs). The OpenFOAM folder may hold the user's own settings and stays.
+    std::vector<std::string> names = config.get_string_list("output.surface_files");
+    for (const std::string& file : config.get_string_list("output.volume_files")) names.push_back(file);
+    for (const char* file : {"metric.mesh", "metric.sol", "computational.mesh", "computational.sol"}) names.emplace_back(file);
+    nlohmann::json removed = nlohmann::json::array();
+    for (const std::string& name : names) {
+      const std::filesystem::path stale = result.output_directory / name;
+      std::error_code error;
+      if (std::filesystem::is_regular_file(stale, error) && std::filesystem::remove(stale, error)) removed.push_back(stale.string());
+    }
+    if (!removed.empty()) {
+      report["stale_outputs_removed"] = removed;
+      logger.warning(result.name + ": removed " + std::to_string(removed.size()) + " output file(s) of an earlier run, which this failed run did not replace");
+    }
   }
   report["success"] = result.success;
   if (!result.success) {

@@ -111,6 +111,25 @@ TEST(Runner, BatchGoesOnPastAFailingCase) {
   EXPECT_EQ(torus["stages"][1]["checks"]["genus"], 1);
 }
 
+// A case that fails where an earlier run of it succeeded removes that run's meshes: its report
+// says there are no outputs, and the old files beside it would pass for this run's.
+TEST(Runner, AFailedRunRemovesTheMeshesOfTheRunBefore) {
+  testing::TemporaryDirectory folder;
+  const std::string common = "name: c\noutput_directory: out\nstages: [surface, smooth]\noutput: {surface_files: [s.vtp, s.stl]}\n";
+  const Config good = parse_config_text(common + "phantom: {shape: sphere, size: 10, spacing: [1, 1, 1]}\n", "x.yaml", folder.path());
+  ASSERT_TRUE(run_case(good.cases[0], null_logger()).success);
+  ASSERT_TRUE(std::filesystem::exists(folder / "out/c/s.vtp"));
+  testing::write_text_file(folder / "out/c/notes.txt", "the user's own file in the case folder");
+  const Config bad = parse_config_text(common + "input: missing.nii.gz\n", "x.yaml", folder.path());
+  const CaseResult failed = run_case(bad.cases[0], null_logger());
+  EXPECT_FALSE(failed.success);
+  EXPECT_FALSE(std::filesystem::exists(folder / "out/c/s.vtp"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "out/c/s.stl"));
+  EXPECT_TRUE(std::filesystem::exists(folder / "out/c/notes.txt"));
+  ASSERT_TRUE(failed.report.contains("stale_outputs_removed")) << failed.report.dump(1);
+  EXPECT_EQ(failed.report["stale_outputs_removed"].size(), 2u);
+}
+
 TEST(Runner, SurfaceStageOnAMeshInputFailsClearly) {
   testing::TemporaryDirectory folder;
   write_surface(testing::make_icosphere(2, 5.0), folder / "ball.stl");
