@@ -1,6 +1,8 @@
 // Tests of config parsing: defaults, batches, and errors that name the file, line and key.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <sstream>
 
 #include "anatomesh/core/error.h"
@@ -175,6 +177,18 @@ TEST(Config, EveryExampleConfigValidates) {
     ++count;
   }
   EXPECT_GE(count, 2);
+}
+
+// configs/demo_bifurcation_aneurysm.yaml says it is the built-in demo: every key the same but
+// where the outputs go (it once ran three stages where the demo runs five).
+TEST(Config, DemoConfigFileIsTheBuiltInDemo) {
+  const Config file = load_config(std::filesystem::path(ANATOMESH_SOURCE_DIR) / "configs" / "demo_bifurcation_aneurysm.yaml");
+  const Config built_in = demo_config("anatomesh_output");
+  ASSERT_EQ(file.cases.size(), 1u);
+  nlohmann::json from_file = file.cases[0].to_json(), from_demo = built_in.cases[0].to_json();
+  from_file.erase("output_directory");
+  from_demo.erase("output_directory");
+  EXPECT_EQ(from_file, from_demo) << nlohmann::json::diff(from_file, from_demo).dump(1);
 }
 
 TEST(Sha256, KnownDigests) {
