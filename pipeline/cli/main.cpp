@@ -553,7 +553,7 @@ int main(int argc, char** argv) {
         throw Error("surface: " + std::to_string(distance.vertices_over_bound) +
                     " vertices lie farther than half a voxel diagonal from the label boundary");
       }
-      write_surface(mesh, surface_output);
+      write_surface_warning_of_lost_labels(mesh, surface_output, logger);
       print_surface_summary(surface_output, report["checks"]);
       return 0;
     }
@@ -564,7 +564,7 @@ int main(int argc, char** argv) {
       SurfaceMesh mesh;
       const nlohmann::json report = run_reconstruct_stage(mesh, read_point_cloud(reconstruct_input), config, logger);
       write_report_file(reconstruct_report, report);
-      write_surface(mesh, reconstruct_output);
+      write_surface_warning_of_lost_labels(mesh, reconstruct_output, logger);
       const auto& reconstruction = report["reconstruction"];
       std::cout << reconstruct_output << ": " << reconstruction["method"].get<std::string>() << " from "
                 << reconstruction["points_used"] << " of " << reconstruction["input_points"] << " points ("
@@ -578,7 +578,7 @@ int main(int argc, char** argv) {
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(smooth_input);
       const nlohmann::json report = writing_failure_report(smooth_report, [&] { return run_smooth_stage(mesh, config, logger); });
-      write_surface(mesh, smooth_output);
+      write_surface_warning_of_lost_labels(mesh, smooth_output, logger);
       write_report_file(smooth_report, report);
       const auto& smoothing = report["smoothing"];
       std::cout << smooth_output << ": volume change " << smoothing["volume_change_percent"] << " %, max displacement "
@@ -602,7 +602,7 @@ int main(int argc, char** argv) {
       SurfaceMesh mesh = read_surface(simplify_input);
       const nlohmann::json report =
           writing_failure_report(simplify_report, [&] { return run_simplify_stage(mesh, simplify_options(config), logger); });
-      write_surface(mesh, simplify_output);
+      write_surface_warning_of_lost_labels(mesh, simplify_output, logger);
       write_report_file(simplify_report, report);
       const auto& result = report["simplification"];
       std::cout << "| np | ne | epsilon (mm) | npg | neg | measured Hausdorff (mm) | time (s) |\n|---|---|---|---|---|---|---|\n| "
@@ -625,7 +625,7 @@ int main(int argc, char** argv) {
       nlohmann::json report;
       const MetricStageResult result = run_metric_stage(mesh, config, report, logger);
       write_medit_solution(to_solution(result.field), metric_output);
-      if (metric_mesh_output) write_surface(result.surface, *metric_mesh_output);
+      if (metric_mesh_output) write_surface_warning_of_lost_labels(result.surface, *metric_mesh_output, logger);
       write_report_file(metric_report, report);
       const auto& figures = report["metric"];
       std::cout << metric_output << ": " << figures["vertices"] << " vertices, " << (result.field.anisotropic ? "tensors" : "sizes")
@@ -644,7 +644,7 @@ int main(int argc, char** argv) {
       nlohmann::json report;
       const MetricField field = writing_failure_report(remesh_report, [&] { return run_remesh_stage(mesh, config, report, logger); });
       const std::string solution_output = remesh_output.substr(0, remesh_output.size() - 5) + ".sol";
-      write_surface(mesh, remesh_output);
+      write_surface_warning_of_lost_labels(mesh, remesh_output, logger);
       write_medit_solution(to_solution(field), solution_output);
       write_report_file(remesh_report, report);
       const auto& r = report["remeshing"];

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "anatomesh/core/error.h"
@@ -114,6 +115,20 @@ PhantomOptions phantom_options(const CaseConfig& config) {
   options.noise = config.get_real("phantom.noise");
   options.seed = static_cast<std::uint32_t>(config.get_integer("phantom.seed"));
   return options;
+}
+
+void write_surface_warning_of_lost_labels(const SurfaceMesh& surface, const std::filesystem::path& path, const Logger& logger) {
+  if (!surface_format_keeps_labels(path)) {
+    std::set<std::int32_t> labels;
+    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+      if (surface.is_triangle_alive(TriangleId(t))) labels.insert(surface.label(TriangleId(t)));
+    }
+    if (labels.size() > 1 || (labels.size() == 1 && *labels.begin() != 0)) {
+      logger.warning(path.string() + ": this format keeps no triangle labels; the surface's " + std::to_string(labels.size()) +
+                     " label(s) are not written (.vtp, .vtk, .ply, .obj and .mesh keep them)");
+    }
+  }
+  write_surface(surface, path);
 }
 
 // A user should know of voxels that are not numbers (a masked float map, a corrupt file): the
@@ -865,7 +880,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     std::filesystem::create_directories(result.output_directory);
     if (have_surface) {
       for (const std::string& file : config.get_string_list("output.surface_files")) {
-        write_surface(surface, result.output_directory / file);
+        write_surface_warning_of_lost_labels(surface, result.output_directory / file, logger);
         result.outputs.push_back(result.output_directory / file);
       }
     }

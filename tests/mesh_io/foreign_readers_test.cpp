@@ -4,8 +4,13 @@
 // property, ours among them: meshio is checked on the VTU and .mesh outputs instead.)
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
+
 #include <vtkCellArray.h>
 #include <vtkNew.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
 #include <vtkOBJReader.h>
 #include <vtkPLYReader.h>
 #include <vtkPolyData.h>
@@ -61,10 +66,27 @@ TEST(ForeignReaders, VtkReadsOurPlyStlAndObj) {
   for (std::uint32_t t = 0; t < cube.triangle_slot_count(); ++t) cube.set_label(TriangleId(t), static_cast<std::int32_t>(1 + t % 3));
   write_surface(cube, folder / "cube.ply");
   write_surface(cube, folder / "cube.stl");
-  write_surface(cube, folder / "cube.obj");
+  // OBJ writes a label's triangles together (one group each): labels in runs keep the order.
+  SurfaceMesh grouped = cube;
+  for (std::uint32_t t = 0; t < grouped.triangle_slot_count(); ++t) grouped.set_label(TriangleId(t), static_cast<std::int32_t>(1 + t / 4));
+  write_surface(grouped, folder / "cube.obj");
   expect_same_surface(cube, read_with_vtk<vtkPLYReader>(folder / "cube.ply"), true);
   expect_same_surface(cube, read_with_vtk<vtkSTLReader>(folder / "cube.stl"), true);
-  expect_same_surface(cube, read_with_vtk<vtkOBJReader>(folder / "cube.obj"), true);
+  const vtkSmartPointer<vtkPolyData> obj = read_with_vtk<vtkOBJReader>(folder / "cube.obj");
+  expect_same_surface(grouped, obj, true);
+  // The labels, as groups label_N: VTK numbers the groups by first appearance (GroupIds), so the
+  // triangles of one label share a group id and different labels have different ones.
+  vtkDataArray* groups = obj->GetCellData()->GetArray("GroupIds");
+  ASSERT_NE(groups, nullptr);
+  std::map<std::int32_t, double> group_of_label;
+  std::set<double> distinct;
+  for (std::uint32_t t = 0; t < grouped.triangle_slot_count(); ++t) {
+    const double group = groups->GetTuple1(t);
+    const auto [entry, fresh] = group_of_label.emplace(grouped.label(TriangleId(t)), group);
+    EXPECT_EQ(entry->second, group) << "triangle " << t;
+    if (fresh) distinct.insert(group);
+  }
+  EXPECT_EQ(distinct.size(), 3u);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // and the real surfaces of the shared data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -57,6 +59,7 @@ struct RoundTripCase {
   std::string extension;
   bool keeps_labels;
   bool keeps_doubles;  // false: positions stored as float
+  bool groups_by_label = false;  // the triangles come back label by label (OBJ: one group per label)
 };
 
 class SurfaceRoundTrip : public ::testing::TestWithParam<RoundTripCase> {};
@@ -73,7 +76,10 @@ TEST_P(SurfaceRoundTrip, KeepsCountsPositionsAndLabels) {
   EXPECT_EQ(read.vertex_count(), original.vertex_count());
   EXPECT_EQ(read.triangle_count(), original.triangle_count());
   EXPECT_EQ(read.validate(), "");
-  const auto expected = flatten(original);
+  auto expected = flatten(original);
+  if (format.groups_by_label) {
+    std::stable_sort(expected.begin(), expected.end(), [](const FlatTriangle& x, const FlatTriangle& y) { return x.label < y.label; });
+  }
   const auto actual = flatten(read);
   ASSERT_EQ(actual.size(), expected.size());
   const double tolerance = format.keeps_doubles ? 0.0 : 3.0 * 4e-7;  // float: 2^-23 relative at radius 3
@@ -86,7 +92,7 @@ TEST_P(SurfaceRoundTrip, KeepsCountsPositionsAndLabels) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFormats, SurfaceRoundTrip,
-                         ::testing::Values(RoundTripCase{".stl", false, false}, RoundTripCase{".obj", false, true},
+                         ::testing::Values(RoundTripCase{".stl", false, false}, RoundTripCase{".obj", true, true, true},
                                            RoundTripCase{".ply", true, true}, RoundTripCase{".off", false, true},
                                            RoundTripCase{".vtp", true, true}, RoundTripCase{".vtk", true, true},
                                            RoundTripCase{".mesh", true, true}),

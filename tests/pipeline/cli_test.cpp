@@ -5,10 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
+#include "anatomesh/mesh_io/surface_io.h"
 #include "test_support.h"
 
 namespace {
@@ -127,6 +129,26 @@ TEST(Cli, VolumeNamesAndFoldersAreCheckedBeforeTheWork) {
   result = run_cli("validate names.yaml", folder.path());
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.output.find("names.yaml:4: volume.face_names"), std::string::npos) << result.output;
+}
+
+// STL and OFF keep no labels: writing a labelled surface to them warns, and OBJ keeps them.
+TEST(Cli, WritingLabelsToAFormatWithoutThemWarns) {
+  TemporaryDirectory folder;
+  anatomesh::SurfaceMesh sphere = anatomesh::testing::make_icosphere(2, 5.0);
+  for (std::uint32_t t = 0; t < sphere.triangle_slot_count(); ++t) {
+    sphere.set_label(anatomesh::TriangleId(t), sphere.position(anatomesh::VertexId(sphere.triangle(anatomesh::TriangleId(t))[0])).z > 0 ? 2 : 1);
+  }
+  anatomesh::write_surface(sphere, folder / "labelled.vtp");
+  CommandResult result = run_cli("smooth labelled.vtp -o out.stl --iterations 2", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("out.stl: this format keeps no triangle labels; the surface's 2 label(s)"), std::string::npos) << result.output;
+  result = run_cli("smooth labelled.vtp -o out.obj --iterations 2", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(result.output.find("keeps no triangle labels"), std::string::npos) << result.output;
+  const anatomesh::SurfaceMesh back = anatomesh::read_surface(folder / "out.obj");
+  std::set<std::int32_t> labels;
+  for (std::uint32_t t = 0; t < back.triangle_slot_count(); ++t) labels.insert(back.label(anatomesh::TriangleId(t)));
+  EXPECT_EQ(labels, (std::set<std::int32_t>{1, 2}));
 }
 
 TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {

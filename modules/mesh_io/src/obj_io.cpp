@@ -1,5 +1,10 @@
-// Wavefront OBJ reading (v and f records; polygons fan-triangulated) and writing.
+// Wavefront OBJ reading (v and f records; polygons fan-triangulated) and writing. Triangle labels
+// travel as groups named label_N ("g label_3"), which VTK's reader gives as GroupIds and meshio as
+// obj:group_ids; groups of other names are read as label 0.
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
+#include <vector>
 
 #include "formats.h"
 #include "text_io.h"
@@ -36,6 +41,8 @@ TriangleSoup read_obj(const std::filesystem::path& path) {
   TriangleSoup soup;
   std::vector<std::uint32_t> polygon;
   std::size_t face = 0;
+  std::int32_t label = 0;  // of the current group
+  bool labelled = false;
   std::string_view text;
   while (scanner.next_line(text)) {
     TextScanner line(text, path, '\0', scanner.line());
@@ -58,11 +65,20 @@ TriangleSoup read_obj(const std::filesystem::path& path) {
       }
       for (std::size_t i = 1; i + 1 < polygon.size(); ++i) {
         soup.triangles.push_back({polygon[0], polygon[i], polygon[i + 1]});
+        soup.labels.push_back(label);
       }
       ++face;
+    } else if (keyword == "g") {
+      const std::string_view name = line.next_token();
+      label = 0;
+      if (name.starts_with("label_") && name.size() > 6) {
+        label = static_cast<std::int32_t>(line.parse_integer(name.substr(6), "group label"));
+        labelled = true;
+      }
     }
-    // vt, vn, vp, g, o, s, usemtl, mtllib, l, p ...: no bearing on the triangle surface.
+    // vt, vn, vp, o, s, usemtl, mtllib, l, p ...: no bearing on the triangle surface.
   }
+  if (!labelled) soup.labels.clear();
   return soup;
 }
 
@@ -75,7 +91,21 @@ void write_obj(const TriangleSoup& soup, const std::filesystem::path& path) {
     append_point(out, p);
     out += '\n';
   }
-  for (const TriangleVertices& triangle : soup.triangles) {
+  // Groups only when some triangle has a label other than 0: a plain surface stays plain OBJ. The
+  // triangles of a label are written together, one group each: readers number groups by their
+  // "g" lines (VTK's GroupIds), so a label split over several runs would read as several groups.
+  const bool labelled = std::any_of(soup.labels.begin(), soup.labels.end(), [](std::int32_t label) { return label != 0; });
+  std::vector<std::size_t> order(soup.triangles.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (labelled) std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return soup.labels[x] < soup.labels[y]; });
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t t = order[k];
+    const TriangleVertices& triangle = soup.triangles[t];
+    if (labelled && (k == 0 || soup.labels[t] != soup.labels[order[k - 1]])) {
+      out += "g label_";
+      append_integer(out, soup.labels[t]);
+      out += '\n';
+    }
     out += 'f';
     for (std::uint32_t v : triangle) {
       out += ' ';

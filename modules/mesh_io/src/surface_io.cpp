@@ -56,6 +56,11 @@ std::vector<std::string> supported_surface_extensions() {
   return {".stl", ".obj", ".ply", ".off", ".vtp", ".vtk", ".mesh"};
 }
 
+bool surface_format_keeps_labels(const std::filesystem::path& path) {
+  const std::string extension = lower_extension(path);
+  return extension != ".stl" && extension != ".off";
+}
+
 SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options) {
   return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const std::string extension = lower_extension(path);

@@ -60,6 +60,9 @@ std::string image_source(const CaseConfig& config);
 // that are not numbers (NaN, ±inf), which the extraction counts as outside: a count above zero
 // is also logged as a warning naming `source`.
 nlohmann::json image_json(const Image& image, const std::string& source, const Logger& logger);
+// write_surface, with a warning when the surface has labels other than 0 and the format keeps
+// none (STL, OFF): a label map's organs would come back as one surface of label 0.
+void write_surface_warning_of_lost_labels(const SurfaceMesh& surface, const std::filesystem::path& path, const Logger& logger);
 // extract_surface, its errors prefixed with image_source(config).
 SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& options, const CaseConfig& config,
                                  ExtractionReport* report, const Logger& logger);

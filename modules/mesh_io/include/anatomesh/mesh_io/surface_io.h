@@ -39,7 +39,8 @@ struct SurfaceReadOptions {
 SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options = {});
 
 // Writes the live elements of `mesh`, renumbered, atomically (see write_file_atomically):
-//   .stl binary (no labels); .obj (no labels); .ply binary little-endian with double x, y, z
+//   .stl binary (no labels); .obj with the labels as groups label_N (a label's triangles written
+//   together, one group each); .ply binary little-endian with double x, y, z
 //   and an int "label" per face; .off (no labels); .vtp and .vtk (legacy binary) with the
 //   labels as cell arrays "label" and "ModelFaceID" (so SimVascular-style tools find them);
 //   .mesh Medit ASCII, MeshVersionFormatted 2, vertices with ref 0, triangles with ref = label.
@@ -48,5 +49,7 @@ void write_surface(const SurfaceMesh& mesh, const std::filesystem::path& path);
 
 // Extensions read_surface / write_surface accept, lower case with the dot: ".stl", ...
 std::vector<std::string> supported_surface_extensions();
+// Whether the format `path` names keeps triangle labels (all but STL and OFF).
+bool surface_format_keeps_labels(const std::filesystem::path& path);
 
 }  // namespace anatomesh
