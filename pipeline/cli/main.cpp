@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -313,7 +314,19 @@ int info_command(const std::string& path) {
 
 }  // namespace
 
+// Stopped while writing (Ctrl-C, a scheduler's SIGTERM), a run leaves no temporary beside its
+// outputs: the handler removes them, then lets the signal end the process as it would have.
+extern "C" void remove_temporaries_and_stop(int signal_number) {
+  anatomesh::remove_unfinished_temporaries();
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
 int main(int argc, char** argv) {
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    // A signal the caller ignores (SIGINT in a script's background job, SIGHUP under nohup) stays ignored.
+    if (std::signal(signal_number, remove_temporaries_and_stop) == SIG_IGN) std::signal(signal_number, SIG_IGN);
+  }
   CLI::App app{"anatomesh: medical scan data to simulation-ready surface and volume meshes (Frey 2004)", "anatomesh"};
   app.require_subcommand(1);
   app.fallthrough();  // -v and -q also work after the subcommand

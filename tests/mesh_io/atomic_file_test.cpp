@@ -85,5 +85,27 @@ TEST(AtomicFile, MissingFolderIsAnError) {
   }
 }
 
+// What the CLI's SIGINT / SIGTERM handler calls: the temporary of a write under way is removed
+// (and no longer once the write is over: the finished file stays).
+TEST(AtomicFile, UnfinishedTemporariesAreRemovedOnRequest) {
+  TemporaryDirectory folder;
+  const auto target = folder / "out.txt";
+  std::filesystem::path seen;
+  EXPECT_THROW(write_file_atomically(target,
+                                     [&](const std::filesystem::path& temporary) {
+                                       testing::write_text_file(temporary, "half");
+                                       seen = temporary;
+                                       ASSERT_TRUE(std::filesystem::exists(temporary));
+                                       remove_unfinished_temporaries();  // as if the signal came now
+                                       EXPECT_FALSE(std::filesystem::exists(temporary));
+                                     }),
+               Error);  // the writer's file is gone: "the writer produced no file"
+  EXPECT_FALSE(seen.empty());
+  EXPECT_EQ(file_count(folder.path()), 0u);
+  write_file_atomically(target, [&](const std::filesystem::path& temporary) { testing::write_text_file(temporary, "whole"); });
+  remove_unfinished_temporaries();
+  EXPECT_EQ(testing::read_text_file(target), "whole");
+}
+
 }  // namespace
 }  // namespace anatomesh

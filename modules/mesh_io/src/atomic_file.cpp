@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstring>
+#include <iterator>
 #include <chrono>
 #include <string>
 #include <system_error>
@@ -13,6 +15,36 @@
 
 namespace anatomesh {
 namespace {
+
+// The temporaries being written, for remove_unfinished_temporaries: fixed slots of plain
+// characters, since a signal handler may neither allocate nor take a lock. A slot is 0 free,
+// 1 being filled or emptied, 2 naming a temporary that exists or may.
+struct TemporarySlot {
+  std::atomic<int> state{0};
+  char path[4096];
+};
+TemporarySlot temporary_slots[16];
+
+// The slot now naming `temporary`, or -1 when every slot is taken or the name is too long (the
+// file is then written all the same, only not cleaned up on a signal).
+int remember_temporary(const std::filesystem::path& temporary) {
+  const std::string& text = temporary.native();
+  if (text.size() >= sizeof(TemporarySlot::path)) return -1;
+  for (int slot = 0; slot < static_cast<int>(std::size(temporary_slots)); ++slot) {
+    int expected = 0;
+    if (!temporary_slots[slot].state.compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(temporary_slots[slot].path, text.c_str(), text.size() + 1);
+    temporary_slots[slot].state.store(2);
+    return slot;
+  }
+  return -1;
+}
+
+void forget_temporary(int slot) {
+  if (slot < 0) return;
+  temporary_slots[slot].state.store(1);
+  temporary_slots[slot].state.store(0);
+}
 
 // Unique within the process (counter) and across processes (pid, clock), so concurrent
 // writers of the same target never share a temporary.  The name keeps the target's extension
@@ -47,6 +79,11 @@ void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temporary)>& write) {
   require_writable_folder(path);
   const std::filesystem::path temporary = temporary_name(path);
+  const int slot = remember_temporary(temporary);
+  struct Forget {
+    int slot;
+    ~Forget() { forget_temporary(slot); }
+  } forget{slot};
   try {
     write(temporary);
   } catch (const Error& error) {
@@ -75,6 +112,12 @@ void write_file_atomically(const std::filesystem::path& path,
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
     throw Error(path.string() + ": cannot move the finished file into place: " + error.message());
+  }
+}
+
+void remove_unfinished_temporaries() noexcept {
+  for (TemporarySlot& slot : temporary_slots) {
+    if (slot.state.load() == 2) ::unlink(slot.path);
   }
 }
 

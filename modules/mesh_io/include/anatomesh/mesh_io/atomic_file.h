@@ -15,6 +15,11 @@ namespace anatomesh {
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temporary)>& write);
 
+// Removes the temporaries of the writes under way. Async-signal-safe (unlink only): for the
+// program's SIGINT / SIGTERM handler, so that a run stopped while writing leaves no hidden
+// ".NAME.tmp-..." file beside its outputs. The library installs no handler itself.
+void remove_unfinished_temporaries() noexcept;
+
 // Throws Error naming `path` unless its folder exists and this process may create files in it:
 // for commands to check every output before their work, not after it.
 void require_writable_folder(const std::filesystem::path& path);
