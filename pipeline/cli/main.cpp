@@ -140,7 +140,9 @@ void print_surface_summary(const std::string& what, const nlohmann::json& checks
   std::cout << what << ": " << checks["vertices"] << " vertices, " << checks["triangles"] << " triangles, "
             << (checks["closed"].get<bool>() ? "closed" : "open") << ", "
             << (checks["manifold"].get<bool>() ? "manifold" : "NON-MANIFOLD") << ", "
-            << (checks["outward"].get<bool>() ? "outward" : "not outward") << ", Euler " << checks["euler_characteristic"]
+            // Outward is defined for a closed surface (the sign of its enclosed volume) only.
+            << (checks["closed"].get<bool>() ? (checks["outward"].get<bool>() ? "outward" : "not outward") : "orientation not defined")
+            << ", Euler " << checks["euler_characteristic"]
             << ", " << checks["components"] << " component(s), min quality " << checks["quality"]["min_quality"] << "\n";
 }
 
@@ -503,12 +505,15 @@ int main(int argc, char** argv) {
       require_output(simplify_report);
     }
     if (*metric_command) {
-      require_output(metric_output);
+      require_output_format(metric_output, {".sol"}, "metric");
       require_output(metric_report);
       if (metric_mesh_output) require_surface_output(*metric_mesh_output);
     }
     if (*remesh_command) {
       require_output(remesh_output);
+      if (lowercase(std::filesystem::path(remesh_output).extension().string()) != ".mesh") {
+        throw Error("remesh: the output must be a Medit .mesh (its metric goes beside it as .sol), got " + remesh_output);
+      }
       require_output(remesh_report);
     }
     if (*volume) {
@@ -652,11 +657,10 @@ int main(int argc, char** argv) {
       remesh_flags.apply(config);
       if (remesh_metric) config.set(*find_key("remesh", "metric_file"), std::filesystem::absolute(*remesh_metric).string(), true);
       finalize_case(config, "command line");
-      if (!remesh_output.ends_with(".mesh")) throw Error("remesh: the output must be a Medit .mesh (its metric goes beside it as .sol), got " + remesh_output);
       SurfaceMesh mesh = read_surface(remesh_input);
       nlohmann::json report;
       const MetricField field = writing_failure_report(remesh_report, [&] { return run_remesh_stage(mesh, config, report, logger); });
-      const std::string solution_output = remesh_output.substr(0, remesh_output.size() - 5) + ".sol";
+      const std::string solution_output = std::filesystem::path(remesh_output).replace_extension(".sol").string();
       write_surface_warning_of_lost_labels(mesh, remesh_output, logger);
       write_medit_solution(to_solution(field), solution_output);
       write_report_file(remesh_report, report);
@@ -703,6 +707,7 @@ int main(int argc, char** argv) {
         write_report_file(volume_report, stage);
         throw;
       }
+      warn_of_unused_names(tets, names, logger);
       write_volume(tets, volume_output, names);
       if (volume_openfoam) {
         try {

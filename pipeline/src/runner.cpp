@@ -131,6 +131,26 @@ void write_surface_warning_of_lost_labels(const SurfaceMesh& surface, const std:
   write_surface(surface, path);
 }
 
+void warn_of_unused_names(const TetMesh& volume, const VolumeWriteOptions& names, const Logger& logger) {
+  const std::set<std::int32_t> face_ids(volume.boundary_labels.begin(), volume.boundary_labels.end());
+  const std::set<std::int32_t> regions(volume.region_labels.begin(), volume.region_labels.end());
+  const auto list = [](const std::set<std::int32_t>& ids) {
+    std::string text;
+    for (const std::int32_t id : ids) text += (text.empty() ? "" : " ") + std::to_string(id);
+    return text;
+  };
+  for (const auto& [id, name] : names.face_names) {
+    if (!face_ids.count(id)) {
+      logger.warning("volume.face_names: face id " + std::to_string(id) + " ('" + name + "') is not in the mesh; its face ids are " + list(face_ids));
+    }
+  }
+  for (const auto& [id, name] : names.region_names) {
+    if (!regions.count(id)) {
+      logger.warning("volume.region_names: region " + std::to_string(id) + " ('" + name + "') is not in the mesh; its regions are " + list(regions));
+    }
+  }
+}
+
 // A user should know of voxels that are not numbers (a masked float map, a corrupt file): the
 // extraction counts them as outside.
 nlohmann::json image_json(const Image& image, const std::string& source, const Logger& logger) {
@@ -899,6 +919,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     }
     if (have_volume) {
       const VolumeWriteOptions names = volume_write_options(config);
+      warn_of_unused_names(volume, names, logger);
       for (const std::string& file : config.get_string_list("output.volume_files")) {
         write_volume(volume, result.output_directory / file, names);
         result.outputs.push_back(result.output_directory / file);

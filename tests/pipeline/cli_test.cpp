@@ -120,8 +120,13 @@ TEST(Cli, VolumeNamesAndFoldersAreCheckedBeforeTheWork) {
     EXPECT_EQ(result.output.find("TetGen"), std::string::npos) << result.output;  // refused before meshing
     EXPECT_FALSE(std::filesystem::exists(folder / "out.msh")) << flags;
   }
+  // A name for an id the mesh does not have is kept but warned of (a typo would leave the patch
+  // unnamed without a word).
+  CommandResult result = run_cli("volume sphere.vtp -o named.vtu --face-name 9=outlet", folder.path());
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("face id 9 ('outlet') is not in the mesh; its face ids are 1"), std::string::npos) << result.output;
   write_text_file(folder / "a_file", "x");
-  CommandResult result = run_cli("volume sphere.vtp -o out.vtu --openfoam a_file", folder.path());
+  result = run_cli("volume sphere.vtp -o out.vtu --openfoam a_file", folder.path());
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.output.find("not an OpenFOAM case folder"), std::string::npos) << result.output;
   EXPECT_FALSE(std::filesystem::exists(folder / "out.vtu"));

@@ -63,6 +63,9 @@ nlohmann::json image_json(const Image& image, const std::string& source, const L
 // write_surface, with a warning when the surface has labels other than 0 and the format keeps
 // none (STL, OFF): a label map's organs would come back as one surface of label 0.
 void write_surface_warning_of_lost_labels(const SurfaceMesh& surface, const std::filesystem::path& path, const Logger& logger);
+// Warns of each named face id or region that the volume mesh does not have (a typo in
+// volume.face_names would otherwise leave the patch unnamed without a word).
+void warn_of_unused_names(const TetMesh& volume, const VolumeWriteOptions& names, const Logger& logger);
 // extract_surface, its errors prefixed with image_source(config).
 SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& options, const CaseConfig& config,
                                  ExtractionReport* report, const Logger& logger);
