@@ -155,8 +155,10 @@ nlohmann::json to_json(const OpenFoamReport& r) {
   }
   nlohmann::json zones = nlohmann::json::array();
   for (const auto& [name, cells] : r.cell_zones) zones.push_back({{"name", name}, {"cells", cells}});
+  nlohmann::json face_zones = nlohmann::json::array();
+  for (const auto& [name, faces] : r.face_zones) face_zones.push_back({{"name", name}, {"faces", faces}});
   return {{"points", r.point_count}, {"cells", r.cell_count}, {"faces", r.face_count},
-          {"internal_faces", r.internal_face_count}, {"patches", patches}, {"cell_zones", zones}};
+          {"internal_faces", r.internal_face_count}, {"patches", patches}, {"cell_zones", zones}, {"face_zones", face_zones}};
 }
 
 nlohmann::json to_json(const FeatureReport& r) {

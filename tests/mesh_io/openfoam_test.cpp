@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <algorithm>
 #include "anatomesh/core/error.h"
 #include "anatomesh/mesh_io/volume_io.h"
 #include "test_support.h"
@@ -166,11 +167,72 @@ TEST(OpenFoamIo, RefusesAnOuterFaceWithoutFaceId) {
   EXPECT_FALSE(std::filesystem::exists(folder / "case"));
 }
 
+// The bar with the triangles between its two regions as boundary triangles of face id 20: a
+// surface inside the volume, whose face id must reach OpenFOAM as a faceZone.
+TetMesh bar_with_named_interface(std::size_t& interface_count) {
+  TetMesh mesh = make_two_region_bar();
+  std::map<std::array<std::uint32_t, 3>, std::set<std::int32_t>> regions_of_face;
+  for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
+    const auto& tet = mesh.tetrahedra[t];
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<std::uint32_t, 3> key{};
+      int k = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (i != skip) key[k++] = tet[i];
+      }
+      std::sort(key.begin(), key.end());
+      regions_of_face[key].insert(mesh.region_labels[t]);
+    }
+  }
+  interface_count = 0;
+  for (const auto& [key, regions] : regions_of_face) {
+    if (regions.size() != 2) continue;
+    mesh.boundary_triangles.push_back(key);
+    mesh.boundary_labels.push_back(20);
+    ++interface_count;
+  }
+  return mesh;
+}
+
+TEST(OpenFoamIo, FaceIdsInsideTheVolumeBecomeFaceZones) {
+  const TemporaryDirectory folder;
+  std::size_t interface_count = 0;
+  const TetMesh mesh = bar_with_named_interface(interface_count);
+  ASSERT_GT(interface_count, 0u);
+  VolumeWriteOptions names = bar_names();
+  names.face_names[20] = "interface";
+  const OpenFoamReport report = write_openfoam(mesh, folder / "case", names);
+  ASSERT_EQ(report.face_zones.size(), 1u);
+  EXPECT_EQ(report.face_zones[0].first, "interface");
+  EXPECT_EQ(report.face_zones[0].second, interface_count);
+  // Every face the zone lists is an internal face whose corners are an interface triangle.
+  const auto faces = read_faces(folder / "case/constant/polyMesh/faces");
+  const std::string zones = read_text_file(folder / "case/constant/polyMesh/faceZones");
+  const std::size_t list = zones.find("faceLabels      List<label> ");
+  ASSERT_NE(list, std::string::npos) << zones;
+  std::istringstream stream(zones.substr(list + 28));
+  std::size_t count = 0;
+  char bracket = 0;
+  stream >> count >> bracket;
+  ASSERT_EQ(count, interface_count);
+  std::set<std::array<std::uint32_t, 3>> expected(mesh.boundary_triangles.end() - static_cast<std::ptrdiff_t>(interface_count),
+                                                  mesh.boundary_triangles.end());
+  for (std::size_t i = 0; i < count; ++i) {
+    std::size_t face = 0;
+    stream >> face;
+    ASSERT_LT(face, report.internal_face_count);
+    auto corners = faces[face];
+    std::sort(corners.begin(), corners.end());
+    EXPECT_TRUE(expected.count(corners)) << "face " << face;
+  }
+}
+
 // OpenFOAM's checkMesh (Debian package openfoam) on the written case.
 TEST(OpenFoamIo, CheckMeshAcceptsTheCase) {
   if (!std::filesystem::exists("/usr/bin/checkMesh")) GTEST_SKIP() << "checkMesh is absent (Debian package openfoam)";
   const TemporaryDirectory folder;
-  write_openfoam(make_two_region_bar(), folder / "case", bar_names());
+  std::size_t interface_count = 0;
+  write_openfoam(bar_with_named_interface(interface_count), folder / "case", bar_names());
   const std::string log = (folder / "checkMesh.log").string();
   // Debian's OpenFOAM finds its etc/ (global controlDict) through WM_PROJECT_DIR.
   const std::string command = "WM_PROJECT_DIR=/usr/share/openfoam /usr/bin/checkMesh -case '" + (folder / "case").string() +
@@ -184,6 +246,7 @@ TEST(OpenFoamIo, CheckMeshAcceptsTheCase) {
   EXPECT_NE(output.find("cells:            12"), std::string::npos) << output;
   EXPECT_NE(output.find("Upper triangular ordering OK."), std::string::npos) << output;
   EXPECT_NE(output.find("cell zones:       2"), std::string::npos) << output;
+  EXPECT_NE(output.find("face zones:       1"), std::string::npos) << output;
 }
 
 }  // namespace

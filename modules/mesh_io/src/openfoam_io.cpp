@@ -1,6 +1,7 @@
 // OpenFOAM polyMesh writer (the ASCII format of OpenFOAM's user guide, §5.1 "Mesh
 // description"): every tetrahedron a cell, every triangle shared by two cells an internal face,
-// every outer triangle a boundary face of the patch of its face id, plus one cellZone per region.
+// every outer triangle a boundary face of the patch of its face id, plus one cellZone per region
+// and one faceZone per face id on internal faces (a shell or interface inside the volume).
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,6 +36,8 @@ struct PolyFace {
   std::uint32_t owner;
   std::uint32_t neighbour;  // kNone on boundary faces
   std::size_t patch;        // index into the patches, boundary faces only
+  std::int32_t face_id = 0;
+  bool on_interface = false;  // an internal face that is a boundary triangle: in the faceZone of its face id
 };
 
 constexpr std::uint32_t kNone = UINT32_MAX;
@@ -153,6 +156,13 @@ OpenFoamReport write_openfoam(const TetMesh& mesh, const std::filesystem::path& 
     if (j - i > 2) fail(where, "the triangle " + name_face() + " is a face of " + std::to_string(j - i) + " tetrahedra");
     if (j - i == 2) {
       internal_faces.push_back({oriented(face), face.tetrahedron, tet_faces[i + 1].tetrahedron, 0});
+      // A triangle of the surface inside the volume (between two regions, or a shell within a
+      // region) keeps its face id as a faceZone.
+      const auto found = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(face.key, INT32_MIN));
+      if (found != boundary.end() && found->first == face.key) {
+        internal_faces.back().face_id = found->second;
+        internal_faces.back().on_interface = true;
+      }
     } else {
       const auto found = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(face.key, INT32_MIN));
       if (found == boundary.end() || found->first != face.key) {
@@ -293,6 +303,38 @@ OpenFoamReport write_openfoam(const TetMesh& mesh, const std::filesystem::path& 
       out += ")\n;\n}\n";
     }
     out += ")\n";
+  }
+
+  {
+    // One faceZone per face id on the internal faces, named as its patch would be; flipMap false:
+    // each face keeps the orientation of its owner (the lower cell number).
+    std::map<std::int32_t, std::vector<std::size_t>> faces_of_id;
+    for (std::size_t f = 0; f < internal_faces.size(); ++f) {
+      if (internal_faces[f].on_interface) faces_of_id[internal_faces[f].face_id].push_back(f);
+    }
+    if (!faces_of_id.empty()) {
+      std::string& out = files["faceZones"];
+      append_header(out, "regIOobject", "faceZones");
+      append_integer(out, static_cast<std::int64_t>(faces_of_id.size()));
+      out += "\n(\n";
+      for (const auto& [face_id, faces] : faces_of_id) {
+        const auto named = options.face_names.find(face_id);
+        const std::string name = named != options.face_names.end() ? named->second : "face_" + std::to_string(face_id);
+        check_word(name, "face zone (face id " + std::to_string(face_id) + ")", where);
+        report.face_zones.emplace_back(name, faces.size());
+        out += name + "\n{\n    type faceZone;\nfaceLabels      List<label> ";
+        append_integer(out, static_cast<std::int64_t>(faces.size()));
+        out += "\n(\n";
+        for (const std::size_t face : faces) {
+          append_integer(out, static_cast<std::int64_t>(face));
+          out += '\n';
+        }
+        out += ")\n;\nflipMap         List<bool> ";
+        append_integer(out, static_cast<std::int64_t>(faces.size()));
+        out += "{0};\n}\n";
+      }
+      out += ")\n";
+    }
   }
 
   // ----- writing: a complete polyMesh folder or none ----------------------------------------

@@ -65,10 +65,12 @@ struct OpenFoamReport {
   std::size_t internal_face_count = 0;
   std::vector<OpenFoamPatch> patches;                              // in face-id order
   std::vector<std::pair<std::string, std::size_t>> cell_zones;     // name, cell count; in region order
+  // name, face count; one per face id on internal faces (a surface inside the volume), in face-id order
+  std::vector<std::pair<std::string, std::size_t>> face_zones;
 };
 
 // Writes an OpenFOAM case's mesh, <case_directory>/constant/polyMesh/{points, faces, owner,
-// neighbour, boundary, cellZones}, ASCII with FoamFile headers, coordinates in millimetres
+// neighbour, boundary, cellZones, and faceZones when a surface lies inside}, ASCII with FoamFile headers, coordinates in millimetres
 // like every anatomesh output (OpenFOAM's transformPoints -scale converts them to metres).
 // Every tetrahedron is a cell; a triangle of two cells is an internal face (so a material
 // interface is internal, its regions are told apart by the cell zones), a triangle of one
@@ -77,7 +79,9 @@ struct OpenFoamReport {
 // boundary faces patch by patch) and point out of their owner, the lower-numbered cell.
 // Patches are named from options.face_names (else "face_<id>"), of type wall when the name
 // contains "wall"; one cellZone per region, named from options.region_names (else
-// "region_<id>").  The polyMesh folder appears complete or not at all (written under a
+// "region_<id>"); a boundary triangle inside the volume (an internal face: a shell within a
+// region, an interface between two) is in the faceZone of its face id, named as its patch
+// would be, so no face id is lost.  The polyMesh folder appears complete or not at all (written under a
 // temporary name and renamed; a previous polyMesh is replaced only then).  Minimal
 // <case_directory>/system/{controlDict, fvSchemes, fvSolution} are written where missing,
 // because OpenFOAM's tools (checkMesh) do not open a case without them.
