@@ -11,6 +11,7 @@
 #include <vtkOutputWindow.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkDataWriter.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
@@ -266,6 +267,10 @@ void write_vtk_polydata(const TriangleSoup& soup, const std::filesystem::path& p
     auto writer = vtkSmartPointer<vtkPolyDataWriter>::New();
     writer->SetInputData(polydata);
     writer->SetFileTypeToBinary();
+    // Version 4.2 (a cell list of counts and indices), not VTK 9's 5.1 (offsets and
+    // connectivity): Gmsh 4.8 aborts on 5.1 and meshio 5.0 reads no 5.1 POLYDATA; both read 4.2,
+    // as every VTK reader does.
+    writer->SetFileVersion(vtkDataWriter::VTK_LEGACY_READER_VERSION_4_2);
     run_writer(writer.Get(), path);
   } else {
     auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
