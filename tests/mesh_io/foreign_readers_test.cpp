@@ -4,6 +4,7 @@
 // property, ours among them: meshio is checked on the VTU and .mesh outputs instead.)
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -13,6 +14,7 @@
 #include <vtkDataArray.h>
 #include <vtkOBJReader.h>
 #include <vtkPLYReader.h>
+#include <vtkPolyDataReader.h>
 #include <vtkPolyData.h>
 #include <vtkSTLReader.h>
 
@@ -87,6 +89,22 @@ TEST(ForeignReaders, VtkReadsOurPlyStlAndObj) {
     if (fresh) distinct.insert(group);
   }
   EXPECT_EQ(distinct.size(), 3u);
+}
+
+// Legacy .vtk as version 4.2: VTK's legacy reader reads it, and Gmsh 4.8 opens it (it aborted,
+// "buffer overflow detected", on VTK 9's default 5.1).
+TEST(ForeignReaders, LegacyVtkIsVersionFourTwoForVtkAndGmsh) {
+  testing::TemporaryDirectory folder;
+  const SurfaceMesh cube = testing::make_cube(2.5);
+  write_surface(cube, folder / "cube.vtk");
+  EXPECT_EQ(testing::read_text_file(folder / "cube.vtk").rfind("# vtk DataFile Version 4.2", 0), 0u);
+  expect_same_surface(cube, read_with_vtk<vtkPolyDataReader>(folder / "cube.vtk"), true);
+  if (!std::filesystem::exists("/usr/bin/gmsh")) GTEST_SKIP() << "gmsh is absent (Debian package gmsh)";
+  const std::string log = (folder / "gmsh.log").string();
+  const int status = std::system(("/usr/bin/gmsh -check '" + (folder / "cube.vtk").string() + "' > '" + log + "' 2>&1").c_str());
+  const std::string output = testing::read_text_file(log);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_EQ(output.find("Error"), std::string::npos) << output;
 }
 
 }  // namespace
