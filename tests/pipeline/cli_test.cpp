@@ -65,17 +65,7 @@ TEST(Cli, OneShotChainPhantomSurfaceSmoothVolumeInfo) {
 // counts them apart from the range of the others (a NaN first voxel made the range NaN).
 TEST(Cli, NonFiniteVoxelsAreReportedBySurfaceAndInfo) {
   TemporaryDirectory folder;
-  std::string voxels;
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i) {
-        float value = (i > 1 && i < 6 && j > 1 && j < 6 && k > 1 && k < 6) ? 1.0f : 0.0f;
-        if (k == 0 && j == 0 && i < 3) value = std::numeric_limits<float>::quiet_NaN();
-        voxels.append(reinterpret_cast<const char*>(&value), sizeof value);
-      }
-  write_text_file(folder / "f.raw", voxels);
-  write_text_file(folder / "f.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\n"
-                                     "BinaryDataByteOrderMSB = False\nElementDataFile = f.raw\n");
+  anatomesh::testing::write_cube_image_with_three_nans(folder.path(), "f");
   CommandResult result = run_cli("surface f.mhd -o f.stl --threshold 0.5 --report surface.json", folder.path());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("3 voxels are not numbers"), std::string::npos) << result.output;

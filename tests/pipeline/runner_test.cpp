@@ -143,17 +143,7 @@ TEST(Runner, SurfaceStageOnAMeshInputFailsClearly) {
 // logs a warning), where they used to pass unseen.
 TEST(Runner, NonFiniteVoxelsAreCountedInTheReport) {
   testing::TemporaryDirectory folder;
-  std::string voxels;
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i) {
-        float value = (i > 1 && i < 6 && j > 1 && j < 6 && k > 1 && k < 6) ? 1.0f : 0.0f;
-        if (k == 7 && j == 7 && i < 3) value = std::numeric_limits<float>::quiet_NaN();
-        voxels.append(reinterpret_cast<const char*>(&value), sizeof value);
-      }
-  testing::write_text_file(folder / "f.raw", voxels);
-  testing::write_text_file(folder / "f.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\n"
-                                              "BinaryDataByteOrderMSB = False\nElementDataFile = f.raw\n");
+  testing::write_cube_image_with_three_nans(folder.path(), "f");
   const Config config = parse_config_text("input: f.mhd\nsurface: {threshold: 0.5}\nstages: [surface]\n", "x.yaml", folder.path());
   const CaseResult result = run_case(config.cases[0], null_logger());
   ASSERT_TRUE(result.success) << result.error;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -167,6 +168,20 @@ std::vector<SurfaceMesh> mesh_corpus() {
   corpus.push_back(make_grid(1, 1));
   corpus.push_back(make_grid(5, 4, 0.5));
   return corpus;
+}
+
+void write_cube_image_with_three_nans(const std::filesystem::path& folder, const std::string& name) {
+  std::string voxels;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        float value = (i > 1 && i < 6 && j > 1 && j < 6 && k > 1 && k < 6) ? 1.0f : 0.0f;
+        if (k == 0 && j == 0 && i < 3) value = std::numeric_limits<float>::quiet_NaN();
+        voxels.append(reinterpret_cast<const char*>(&value), sizeof value);
+      }
+  write_text_file(folder / (name + ".raw"), voxels);
+  write_text_file(folder / (name + ".mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\n"
+                                             "BinaryDataByteOrderMSB = False\nElementDataFile = " + name + ".raw\n");
 }
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {

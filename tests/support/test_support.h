@@ -75,4 +75,8 @@ void expect_error(Function&& f, std::initializer_list<std::string> parts) {
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 std::string read_text_file(const std::filesystem::path& path);
 
+// folder/NAME.mhd + NAME.raw: an 8x8x8 float image, 1 inside a centred 4x4x4 cube and 0 around,
+// but its first three voxels NaN (voxels that are not numbers, as a masked map has).
+void write_cube_image_with_three_nans(const std::filesystem::path& folder, const std::string& name);
+
 }  // namespace anatomesh::testing
