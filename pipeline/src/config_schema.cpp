@@ -73,7 +73,9 @@ const std::vector<KeyDescriptor>& table() {
       {"phantom", "seed", ValueType::kInteger, "", std::int64_t{1}, 0, 4294967295.0, {}, "Random seed of the noise.", ""},
       // ----- surface (extraction) ----------------------------------------------------------
       {"surface", "labels", ValueType::kIntegerList, "", {}, -2147483648.0, 2147483647.0, {},
-       "Labels inside the object (label-map mode). Not given and no threshold: every label other than 0.", "label"},
+       "Labels inside the object (label-map mode). Not given and no threshold: every label other than 0. The "
+       "surface is the boundary of their union, each triangle labelled by the voxel inside it; a label enclosed by the "
+       "others has no triangle, and the stage warns of it.", "label"},
       {"surface", "threshold", ValueType::kReal, "image units", {}, -kInfinity, kInfinity, {},
        "Grey-image mode: the iso-value separating inside from outside.", ""},
       {"surface", "inside", ValueType::kEnum, "", std::string("above"), 0, 0, {"above", "below"},

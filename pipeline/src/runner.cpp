@@ -203,12 +203,33 @@ std::string image_source(const CaseConfig& config) {
 
 SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& options, const CaseConfig& config,
                                  ExtractionReport* report, const Logger& logger) {
+  ExtractionReport own_report;
+  ExtractionReport& extraction = report ? *report : own_report;
+  SurfaceMesh surface;
   try {
-    return extract_surface(image, options, report, logger);
+    surface = extract_surface(image, options, &extraction, logger);
   } catch (const Error& error) {
     // The extraction knows the voxels, not the file they came from.
     throw Error(image_source(config) + ": " + error.what());
   }
+  // The surface is the boundary of the selected labels' union: a label enclosed by the others
+  // (a nested shell's inner label) has no triangle on it, and a user should hear of that.
+  if (!options.labels.empty()) {
+    std::set<std::int32_t> on_surface;
+    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+      if (surface.is_triangle_alive(TriangleId(t))) on_surface.insert(surface.label(TriangleId(t)));
+    }
+    std::string missing;
+    for (const std::int32_t label : extraction.labels_found) {
+      if (!on_surface.count(label)) missing += (missing.empty() ? "" : " ") + std::to_string(label);
+    }
+    if (!missing.empty()) {
+      logger.warning(image_source(config) + ": label(s) " + missing +
+                     " have no triangle on the surface: they are enclosed by the other selected labels (the surface is the "
+                     "boundary of their union) or were dropped with the smaller components");
+    }
+  }
+  return surface;
 }
 
 SmoothingOptions smoothing_options(const CaseConfig& config) {

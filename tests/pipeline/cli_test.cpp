@@ -146,6 +146,16 @@ TEST(Cli, WritingLabelsToAFormatWithoutThemWarns) {
   EXPECT_EQ(labels, (std::set<std::int32_t>{1, 2}));
 }
 
+// The surface of a label map is the boundary of its labels' union: the nested spheres' inner label
+// has no triangle on it, and `surface` says so instead of dropping it without a word.
+TEST(Cli, AnEnclosedLabelIsWarnedOf) {
+  TemporaryDirectory folder;
+  ASSERT_EQ(run_cli("phantom nested_spheres -o nested.nii.gz --size 24 --spacing 1 1 1", folder.path()).exit_code, 0);
+  const CommandResult result = run_cli("surface nested.nii.gz -o nested.vtp", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("label(s) 2 have no triangle on the surface"), std::string::npos) << result.output;
+}
+
 TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {
   TemporaryDirectory folder;
   write_text_file(folder / "broken.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n");
