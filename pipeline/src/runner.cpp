@@ -740,6 +740,25 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
   const Stopwatch total;
   std::string current_stage = "read";  // named in the report when the case fails
   try {
+    // Outputs that cannot be written fail the case now, not after its meshing: a file where the
+    // OpenFOAM case folder or a mesh file is to go (a folder in its place).
+    current_stage = "write";
+    if (config.has_value("output.openfoam_directory")) {
+      const std::filesystem::path folder = result.output_directory / config.get_string("output.openfoam_directory");
+      std::error_code error;
+      if (std::filesystem::exists(folder, error) && !std::filesystem::is_directory(folder, error)) {
+        throw Error(folder.string() + ": is a file, not an OpenFOAM case folder (output.openfoam_directory)");
+      }
+    }
+    for (const char* key : {"output.surface_files", "output.volume_files"}) {
+      for (const std::string& file : config.get_string_list(key)) {
+        std::error_code error;
+        if (std::filesystem::is_directory(result.output_directory / file, error)) {
+          throw Error((result.output_directory / file).string() + ": is a folder, not a file name (" + key + ")");
+        }
+      }
+    }
+    current_stage = "read";
     // ----- read ---------------------------------------------------------------------------
     const Stopwatch read_time;
     Image image;

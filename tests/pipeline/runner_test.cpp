@@ -130,6 +130,25 @@ TEST(Runner, AFailedRunRemovesTheMeshesOfTheRunBefore) {
   EXPECT_EQ(failed.report["stale_outputs_removed"].size(), 2u);
 }
 
+// An output that cannot be written (a file where the OpenFOAM folder goes, a folder where a mesh
+// file goes) fails the case before any stage runs, not after the meshing.
+TEST(Runner, UnwritableOutputsFailTheCaseBeforeItsStages) {
+  testing::TemporaryDirectory folder;
+  std::filesystem::create_directories(folder / "out/c/volume.vtu");
+  testing::write_text_file(folder / "out/c/foam", "a file");
+  const std::string common = "name: c\noutput_directory: out\nphantom: {shape: sphere, size: 10, spacing: [1, 1, 1]}\n";
+  CaseResult result = run_case(parse_config_text(common + "output: {openfoam_directory: foam}\n", "x.yaml", folder.path()).cases[0],
+                               null_logger());
+  EXPECT_FALSE(result.success);
+  EXPECT_NE(result.error.find("not an OpenFOAM case folder"), std::string::npos) << result.error;
+  EXPECT_EQ(result.report["failed_stage"], "write");
+  EXPECT_EQ(result.report["stages"].size(), 0u);  // no stage ran
+  result = run_case(parse_config_text(common, "x.yaml", folder.path()).cases[0], null_logger());
+  EXPECT_FALSE(result.success);
+  EXPECT_NE(result.error.find("volume.vtu: is a folder"), std::string::npos) << result.error;
+  EXPECT_EQ(result.report["stages"].size(), 0u);
+}
+
 TEST(Runner, SurfaceStageOnAMeshInputFailsClearly) {
   testing::TemporaryDirectory folder;
   write_surface(testing::make_icosphere(2, 5.0), folder / "ball.stl");
