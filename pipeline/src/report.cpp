@@ -215,6 +215,11 @@ nlohmann::json surface_checks_json(const SurfaceMesh& mesh) {
   json["quality"] = to_json(measure_triangle_quality(mesh));
   const SelfIntersectionReport intersections = find_self_intersections(mesh, 10);
   json["self_intersecting_pairs"] = intersections.intersecting_pair_count;
+  // The labels the surface carries and their areas: what a format that drops labels loses, and
+  // what issue 5's per-label area bound is measured on.
+  nlohmann::json areas = nlohmann::json::object();
+  for (const auto& [label, area] : area_per_label(mesh)) areas[std::to_string(label)] = area;
+  json["area_per_label_mm2"] = areas;
   return json;
 }
 

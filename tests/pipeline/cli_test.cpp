@@ -144,6 +144,14 @@ TEST(Cli, WritingLabelsToAFormatWithoutThemWarns) {
   std::set<std::int32_t> labels;
   for (std::uint32_t t = 0; t < back.triangle_slot_count(); ++t) labels.insert(back.label(anatomesh::TriangleId(t)));
   EXPECT_EQ(labels, (std::set<std::int32_t>{1, 2}));
+  // `info` lists the labels a surface carries with their areas: both in the OBJ, none in the STL.
+  result = run_cli("info out.obj", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json areas = nlohmann::json::parse(result.output)["checks"]["area_per_label_mm2"];
+  EXPECT_TRUE(areas.contains("1") && areas.contains("2")) << areas.dump();
+  result = run_cli("info out.stl", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(nlohmann::json::parse(result.output)["checks"]["area_per_label_mm2"].size(), 1u);
 }
 
 // The surface of a label map is the boundary of its labels' union: the nested spheres' inner label
