@@ -12,39 +12,20 @@
 #include <system_error>
 
 #include "anatomesh/core/error.h"
+#include "temporary_registry.h"
 
 namespace anatomesh {
 namespace {
 
 // The temporaries being written, for remove_unfinished_temporaries: fixed slots of plain
 // characters, since a signal handler may neither allocate nor take a lock. A slot is 0 free,
-// 1 being filled or emptied, 2 naming a temporary that exists or may.
+// 1 being filled or emptied, 2 naming a temporary file that exists or may, 3 a temporary folder.
 struct TemporarySlot {
   std::atomic<int> state{0};
   char path[4096];
 };
-TemporarySlot temporary_slots[16];
-
-// The slot now naming `temporary`, or -1 when every slot is taken or the name is too long (the
-// file is then written all the same, only not cleaned up on a signal).
-int remember_temporary(const std::filesystem::path& temporary) {
-  const std::string& text = temporary.native();
-  if (text.size() >= sizeof(TemporarySlot::path)) return -1;
-  for (int slot = 0; slot < static_cast<int>(std::size(temporary_slots)); ++slot) {
-    int expected = 0;
-    if (!temporary_slots[slot].state.compare_exchange_strong(expected, 1)) continue;
-    std::memcpy(temporary_slots[slot].path, text.c_str(), text.size() + 1);
-    temporary_slots[slot].state.store(2);
-    return slot;
-  }
-  return -1;
-}
-
-void forget_temporary(int slot) {
-  if (slot < 0) return;
-  temporary_slots[slot].state.store(1);
-  temporary_slots[slot].state.store(0);
-}
+TemporarySlot temporary_slots[32];
+constexpr int kFileSlot = 2, kFolderSlot = 3;
 
 // Unique within the process (counter) and across processes (pid, clock), so concurrent
 // writers of the same target never share a temporary.  The name keeps the target's extension
@@ -75,15 +56,34 @@ void require_writable_folder(const std::filesystem::path& path) {
   }
 }
 
+namespace mesh_io_detail {
+
+int remember_temporary(const std::filesystem::path& temporary, bool folder) {
+  const std::string& text = temporary.native();
+  if (text.size() >= sizeof(TemporarySlot::path)) return -1;
+  for (int slot = 0; slot < static_cast<int>(std::size(temporary_slots)); ++slot) {
+    int expected = 0;
+    if (!temporary_slots[slot].state.compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(temporary_slots[slot].path, text.c_str(), text.size() + 1);
+    temporary_slots[slot].state.store(folder ? kFolderSlot : kFileSlot);
+    return slot;
+  }
+  return -1;
+}
+
+void forget_temporary(int slot) {
+  if (slot < 0) return;
+  temporary_slots[slot].state.store(1);
+  temporary_slots[slot].state.store(0);
+}
+
+}  // namespace mesh_io_detail
+
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temporary)>& write) {
   require_writable_folder(path);
   const std::filesystem::path temporary = temporary_name(path);
-  const int slot = remember_temporary(temporary);
-  struct Forget {
-    int slot;
-    ~Forget() { forget_temporary(slot); }
-  } forget{slot};
+  const mesh_io_detail::RememberedTemporary remembered(temporary, false);
   try {
     write(temporary);
   } catch (const Error& error) {
@@ -116,8 +116,13 @@ void write_file_atomically(const std::filesystem::path& path,
 }
 
 void remove_unfinished_temporaries() noexcept {
+  // Files first, then the folders they were written in (rmdir removes an empty folder only: a
+  // folder renamed into place meanwhile is not at its temporary name any more).
   for (TemporarySlot& slot : temporary_slots) {
-    if (slot.state.load() == 2) ::unlink(slot.path);
+    if (slot.state.load() == kFileSlot) ::unlink(slot.path);
+  }
+  for (TemporarySlot& slot : temporary_slots) {
+    if (slot.state.load() == kFolderSlot) ::rmdir(slot.path);
   }
 }
 

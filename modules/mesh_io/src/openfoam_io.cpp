@@ -9,10 +9,12 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <system_error>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "anatomesh/mesh_io/volume_io.h"
+#include "temporary_registry.h"
 #include "text_io.h"
 
 namespace anatomesh {
@@ -356,6 +358,17 @@ OpenFoamReport write_openfoam(const TetMesh& mesh, const std::filesystem::path& 
     std::filesystem::remove_all(temporary, ignored);
     for (auto it = created.rbegin(); it != created.rend(); ++it) std::filesystem::remove_all(*it, ignored);
   };
+  // Remembered for the CLI's signal handler: stopped while writing, the run leaves no temporary
+  // polyMesh behind (its files removed, then the empty folder).
+  const mesh_io_detail::RememberedTemporary remembered_folder(temporary, true);
+  std::vector<std::unique_ptr<mesh_io_detail::RememberedTemporary>> remembered_files;
+  for (const auto& entry : files) remembered_files.push_back(std::make_unique<mesh_io_detail::RememberedTemporary>(temporary / entry.first, false));
+  // The folders this call made, innermost first (the handler removes folders in that order, and
+  // only while empty).
+  std::vector<std::unique_ptr<mesh_io_detail::RememberedTemporary>> remembered_folders;
+  for (auto it = created.rbegin(); it != created.rend(); ++it) {
+    remembered_folders.push_back(std::make_unique<mesh_io_detail::RememberedTemporary>(*it, true));
+  }
   try {
     if (!std::filesystem::create_directory(temporary, error) || error) fail(temporary, "cannot create the folder: " + error.message());
     for (const auto& [name, text] : files) write_whole_file(temporary / name, text);
