@@ -117,12 +117,18 @@ PhantomOptions phantom_options(const CaseConfig& config) {
   return options;
 }
 
+// The labels the live triangles of `surface` carry.
+static std::set<std::int32_t> labels_on(const SurfaceMesh& surface) {
+  std::set<std::int32_t> labels;
+  for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+    if (surface.is_triangle_alive(TriangleId(t))) labels.insert(surface.label(TriangleId(t)));
+  }
+  return labels;
+}
+
 void write_surface_warning_of_lost_labels(const SurfaceMesh& surface, const std::filesystem::path& path, const Logger& logger) {
   if (!surface_format_keeps_labels(path)) {
-    std::set<std::int32_t> labels;
-    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
-      if (surface.is_triangle_alive(TriangleId(t))) labels.insert(surface.label(TriangleId(t)));
-    }
+    const std::set<std::int32_t> labels = labels_on(surface);
     if (labels.size() > 1 || (labels.size() == 1 && *labels.begin() != 0)) {
       logger.warning(path.string() + ": this format keeps no triangle labels; the surface's " + std::to_string(labels.size()) +
                      " label(s) are not written (.vtp, .vtk, .ply, .obj and .mesh keep them)");
@@ -215,10 +221,7 @@ SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& op
   // The surface is the boundary of the selected labels' union: a label enclosed by the others
   // (a nested shell's inner label) has no triangle on it, and a user should hear of that.
   if (!options.labels.empty()) {
-    std::set<std::int32_t> on_surface;
-    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
-      if (surface.is_triangle_alive(TriangleId(t))) on_surface.insert(surface.label(TriangleId(t)));
-    }
+    const std::set<std::int32_t> on_surface = labels_on(surface);
     std::string missing;
     for (const std::int32_t label : extraction.labels_found) {
       if (!on_surface.count(label)) missing += (missing.empty() ? "" : " ") + std::to_string(label);
@@ -608,7 +611,6 @@ VolumeOptions volume_options(const CaseConfig& config) {
 
 namespace {
 
-// "ID=NAME" entries of a names key; the error names the key and the entry.
 // Sizes at the vertex slots of `surface`: its first `metric_vertex_count` vertices from the
 // .sol (a scalar size, or the smallest size of a tensor), the others (cap
 // points) from their edge lengths.
@@ -721,6 +723,13 @@ Image load_case_image(const CaseConfig& config) {
   if (config.has_value("phantom.shape")) return make_phantom(phantom_options(config));
   return read_image(resolve_path(config, config.get_string("input")));
 }
+
+// The files a case writes besides its configured surface and volume files (MMG's convention: a
+// mesh and its solution share a base name).
+constexpr const char* kMetricMesh = "metric.mesh";
+constexpr const char* kMetricSolution = "metric.sol";
+constexpr const char* kComputationalMesh = "computational.mesh";
+constexpr const char* kComputationalSolution = "computational.sol";
 
 CaseResult run_case(const CaseConfig& config, const Logger& logger) {
   CaseResult result;
@@ -945,17 +954,16 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       }
     }
     if (metric) {
-      // MMG's convention: the mesh and its solution share a base name.
-      write_surface(metric->surface, result.output_directory / "metric.mesh");
-      result.outputs.push_back(result.output_directory / "metric.mesh");
-      write_medit_solution(to_solution(metric->field), result.output_directory / "metric.sol");
-      result.outputs.push_back(result.output_directory / "metric.sol");
+      write_surface(metric->surface, result.output_directory / kMetricMesh);
+      result.outputs.push_back(result.output_directory / kMetricMesh);
+      write_medit_solution(to_solution(metric->field), result.output_directory / kMetricSolution);
+      result.outputs.push_back(result.output_directory / kMetricSolution);
     }
     if (computational) {
-      write_surface(*computational_surface, result.output_directory / "computational.mesh");
-      result.outputs.push_back(result.output_directory / "computational.mesh");
-      write_medit_solution(to_solution(*computational), result.output_directory / "computational.sol");
-      result.outputs.push_back(result.output_directory / "computational.sol");
+      write_surface(*computational_surface, result.output_directory / kComputationalMesh);
+      result.outputs.push_back(result.output_directory / kComputationalMesh);
+      write_medit_solution(to_solution(*computational), result.output_directory / kComputationalSolution);
+      result.outputs.push_back(result.output_directory / kComputationalSolution);
     }
     if (have_volume) {
       const VolumeWriteOptions names = volume_write_options(config);
@@ -986,7 +994,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     // there are no outputs). The OpenFOAM folder may hold the user's own settings and stays.
     std::vector<std::string> names = config.get_string_list("output.surface_files");
     for (const std::string& file : config.get_string_list("output.volume_files")) names.push_back(file);
-    for (const char* file : {"metric.mesh", "metric.sol", "computational.mesh", "computational.sol"}) names.emplace_back(file);
+    for (const char* file : {kMetricMesh, kMetricSolution, kComputationalMesh, kComputationalSolution}) names.emplace_back(file);
     nlohmann::json removed = nlohmann::json::array();
     for (const std::string& name : names) {
       const std::filesystem::path stale = result.output_directory / name;

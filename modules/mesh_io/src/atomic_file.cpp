@@ -5,9 +5,9 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <iterator>
-#include <chrono>
 #include <string>
 #include <system_error>
 

@@ -156,18 +156,18 @@ OpenFoamReport write_openfoam(const TetMesh& mesh, const std::filesystem::path& 
       return "(" + std::to_string(face.key[0]) + ", " + std::to_string(face.key[1]) + ", " + std::to_string(face.key[2]) + ")";
     };
     if (j - i > 2) fail(where, "the triangle " + name_face() + " is a face of " + std::to_string(j - i) + " tetrahedra");
+    const auto found = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(face.key, INT32_MIN));
+    const bool is_boundary_triangle = found != boundary.end() && found->first == face.key;
     if (j - i == 2) {
       internal_faces.push_back({oriented(face), face.tetrahedron, tet_faces[i + 1].tetrahedron, 0});
       // A triangle of the surface inside the volume (between two regions, or a shell within a
       // region) keeps its face id as a faceZone.
-      const auto found = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(face.key, INT32_MIN));
-      if (found != boundary.end() && found->first == face.key) {
+      if (is_boundary_triangle) {
         internal_faces.back().face_id = found->second;
         internal_faces.back().on_interface = true;
       }
     } else {
-      const auto found = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(face.key, INT32_MIN));
-      if (found == boundary.end() || found->first != face.key) {
+      if (!is_boundary_triangle) {
         fail(where, "tetrahedron " + std::to_string(face.tetrahedron) + " has the outer face " + name_face() +
                         ", which is not a boundary triangle (it has no face id)");
       }

@@ -15,9 +15,10 @@ namespace anatomesh {
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temporary)>& write);
 
-// Removes the temporaries of the writes under way. Async-signal-safe (unlink only): for the
-// program's SIGINT / SIGTERM handler, so that a run stopped while writing leaves no hidden
-// ".NAME.tmp-..." file beside its outputs. The library installs no handler itself.
+// Removes the temporaries of the writes under way: write_file_atomically's files and the
+// OpenFOAM writer's temporary polyMesh (its files, then the empty folders). Async-signal-safe
+// (unlink and rmdir only): for the program's SIGINT / SIGTERM handler, so that a run stopped while
+// writing leaves no hidden ".NAME.tmp-..." beside its outputs. The library installs no handler.
 void remove_unfinished_temporaries() noexcept;
 
 // Throws Error naming `path` unless its folder exists and this process may create files in it:
