@@ -306,16 +306,25 @@ class Remesher {
     // A walk first, one triangle per step: across the edge of the most negative barycentric
     // coordinate of p's projection, until a triangle within the bound (most queries end here, a
     // few triangles away) or one whose prism holds p; the fan descent below settles the rest.
+    // Each step projects p once: inside, the height decides; beside, the edge distances are
+    // computed only when the height alone leaves p possibly within the bound.
     for (int step = 0; step < 64; ++step) {
       const PreparedTriangle& triangle = prepared_reference_[r.index()];
-      if (triangle.within(p, bound)) {
+      if (triangle.degenerate) {
+        if (triangle.within(p, bound)) {
+          start = r;
+          return true;
+        }
+        break;
+      }
+      const PreparedTriangle::Projection projection = triangle.project(p);
+      if (projection.height_squared <= bound && (projection.inside() || triangle.squared_distance(p) <= bound)) {
         start = r;
         return true;
       }
-      if (triangle.degenerate) break;
-      const std::array<double, 3> weights = triangle.barycentric(p);
+      if (projection.inside()) break;
+      const std::array<double, 3>& weights = projection.weights;
       const int slot = weights[0] <= weights[1] && weights[0] <= weights[2] ? 0 : (weights[1] <= weights[2] ? 1 : 2);
-      if (weights[slot] >= 0.0) break;
       const Corner across = reference_.opposite(M::corner(r, slot));
       if (!across.valid()) break;
       r = M::triangle_of(across);

@@ -534,13 +534,26 @@ double Simplifier::descend(const Vector3& p, std::uint32_t& t, double stop_squar
   // A walk first, one triangle per step, across the edge of the most negative barycentric
   // coordinate of p's projection: most queries end a few triangles away within the bound, where the
   // descent below would evaluate three neighbours per step.
+  // Each step projects p once: inside, the height is the distance; beside, the edge distances are
+  // computed only when the height alone leaves p possibly within the bound.
   for (int step = 0; step < 64; ++step) {
     const PreparedTriangle& triangle = reference_.prepared[t];
-    if (triangle.within(p, stop_squared)) return triangle.squared_distance(p);
-    if (triangle.degenerate) break;
-    const std::array<double, 3> weights = triangle.barycentric(p);
+    if (triangle.degenerate) {
+      if (triangle.within(p, stop_squared)) return triangle.squared_distance(p);
+      break;
+    }
+    const PreparedTriangle::Projection projection = triangle.project(p);
+    if (projection.inside()) {
+      if (projection.height_squared <= stop_squared) return projection.height_squared;
+      break;
+    }
+    if (projection.height_squared <= stop_squared) {
+      const double d = triangle.squared_distance(p);
+      if (d <= stop_squared) return d;
+    }
+    const std::array<double, 3>& weights = projection.weights;
     const int slot = weights[0] <= weights[1] && weights[0] <= weights[2] ? 0 : (weights[1] <= weights[2] ? 1 : 2);
-    if (weights[slot] >= 0.0 || reference_.neighbours[t][slot] == kNone) break;
+    if (reference_.neighbours[t][slot] == kNone) break;
     t = reference_.neighbours[t][slot];
   }
   double d = reference_.squared_distance(p, t);
@@ -751,6 +764,12 @@ std::uint32_t Simplifier::covering_triangle(const Vector3& p, std::size_t own, c
                                             const std::vector<std::uint32_t>& neighbours) {
   // Where the changed triangle that replaces the sample's triangle exists, it is tried first:
   // first fit, not best fit, is enough for the bound, and most samples stay where they were.
+  // A triangle that p projects into first: that test needs no edge distances, which the full
+  // test computes for every triangle p lies beside.
+  if (own < changed.size() && prepared_changed_[own].within_over_interior(p, epsilon_squared_)) return changed[own].triangle;
+  for (std::size_t i = 0; i < changed.size(); ++i) {
+    if (i != own && prepared_changed_[i].within_over_interior(p, epsilon_squared_)) return changed[i].triangle;
+  }
   if (own < changed.size() && prepared_changed_[own].within(p, epsilon_squared_)) return changed[own].triangle;
   for (std::size_t i = 0; i < changed.size(); ++i) {
     if (i != own && prepared_changed_[i].within(p, epsilon_squared_)) return changed[i].triangle;
@@ -792,6 +811,9 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
     for (std::size_t i = 0; i < changed.size(); ++i) {
       if (changed[i].triangle == t) own = i;
     }
+    // A removed triangle's samples have no own triangle: each tries first the changed triangle
+    // that took the sample before it, since a list's neighbours in it lie close together.
+    const bool removed = own == changed.size();
     for (std::uint32_t s = triangle_first_sample_[t], previous = kNone; s != kNone; previous = s, s = sample_next_[s]) {
       // The next samples' positions are asked for while this one is tested: between two sorts the
       // lists jump about the array, and the first read of a sample's position was most of this
@@ -801,6 +823,12 @@ bool Simplifier::check_input_envelope(const std::vector<std::uint32_t>& old_tria
         if (const std::uint32_t after = sample_next_[next]; after != kNone) __builtin_prefetch(&sample_position_[after]);
       }
       const std::uint32_t target = covering_triangle(sample_position_[s], own, changed, neighbours);
+      if (removed) {
+        own = changed.size();
+        for (std::size_t i = 0; i < changed.size(); ++i) {
+          if (changed[i].triangle == target) own = i;
+        }
+      }
       if (target == kNone) {
         // Most attempts are refused here, by a few samples far from the new triangles, and the
         // same region is tried again after each nearby change: the refusing sample moves to the
