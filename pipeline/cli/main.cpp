@@ -136,6 +136,19 @@ auto writing_failure_report(const std::optional<std::string>& report_path, Run&&
   }
 }
 
+// A stage's error that names no file gets the input's name in front: "surface cannot be
+// tetrahedralized: ..." left the user to guess which of a script's files it meant.
+template <class Run>
+auto naming_input(const std::string& input, Run&& run) -> decltype(run()) {
+  try {
+    return run();
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    if (message.find(input) != std::string::npos) throw;
+    throw Error(input + ": " + message);
+  }
+}
+
 void print_surface_summary(const std::string& what, const nlohmann::json& checks) {
   std::cout << what << ": " << checks["vertices"] << " vertices, " << checks["triangles"] << " triangles, "
             << (checks["closed"].get<bool>() ? "closed" : "open") << ", "
@@ -341,8 +354,8 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a YAML config (one case or a batch); with no CONFIG, the built-in phantom demo end to end");
   std::optional<std::string> run_config;
   std::optional<std::string> run_output;
-  run->add_option("CONFIG", run_config, "YAML config file")->check(CLI::ExistingFile);
-  run->add_option("--output-directory", run_output, "Overrides output_directory for every case");
+  run->add_option("CONFIG", run_config, "YAML config file");  // a missing file is bad input (exit 1), not a command-line error
+  run->add_option("--output-directory", run_output, "Overrides output_directory for every case (a relative path is taken from the config file's folder, as in the config; with no CONFIG, from the current folder)");
 
   // validate
   auto* validate = app.add_subcommand("validate", "Check a config and print the effective configuration of each case");
@@ -427,7 +440,7 @@ int main(int argc, char** argv) {
   std::optional<std::string> remesh_report;
   remesh_command->add_option("IN", remesh_input, "Input surface (best: the geometric mesh of `anatomesh simplify`)")->required();
   remesh_command->add_option("-o,--output", remesh_output, "Output Medit .mesh; its metric goes to the .sol of the same name")->required();
-  remesh_command->add_option("--metric", remesh_metric,
+  remesh_command->add_option("--metric,--metric-file", remesh_metric,
                              "Medit .sol of sizes or tensors, one per vertex of IN, intersected with the geometric metric");
   remesh_command->add_option("--report", remesh_report, "Also write the stage report as JSON");
   SectionFlags remesh_flags(*remesh_command, "remesh", {"metric_file"});
@@ -550,12 +563,12 @@ int main(int argc, char** argv) {
       Image image;
       ExtractionOptions options;
       if (slice_kind != SliceInputKind::kNone) {
-        SliceInput prepared = read_slice_input(config, slice_kind, surface_input);
+        SliceInput prepared = naming_input(surface_input, [&] { return read_slice_input(config, slice_kind, surface_input, logger); });
         image = std::move(prepared.image);
         options = std::move(prepared.inside);
       } else {
         image = read_image(surface_input);
-        options = extraction_options(config, image);
+        options = extraction_options(config, image, logger);
       }
       ExtractionReport extraction;
       const SurfaceMesh mesh = extract_case_surface(image, options, config, &extraction, logger);
@@ -580,7 +593,8 @@ int main(int argc, char** argv) {
       reconstruct_flags.apply(config);
       finalize_case(config, "command line");
       SurfaceMesh mesh;
-      const nlohmann::json report = run_reconstruct_stage(mesh, read_point_cloud(reconstruct_input), config, logger);
+      const nlohmann::json report =
+          naming_input(reconstruct_input, [&] { return run_reconstruct_stage(mesh, read_point_cloud(reconstruct_input), config, logger); });
       write_report_file(reconstruct_report, report);
       write_surface_warning_of_lost_labels(mesh, reconstruct_output, logger);
       const auto& reconstruction = report["reconstruction"];
@@ -595,7 +609,8 @@ int main(int argc, char** argv) {
       smooth_flags.apply(config);
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(smooth_input);
-      const nlohmann::json report = writing_failure_report(smooth_report, [&] { return run_smooth_stage(mesh, config, logger); });
+      const nlohmann::json report = naming_input(
+          smooth_input, [&] { return writing_failure_report(smooth_report, [&] { return run_smooth_stage(mesh, config, logger); }); });
       write_surface_warning_of_lost_labels(mesh, smooth_output, logger);
       write_report_file(smooth_report, report);
       const auto& smoothing = report["smoothing"];
@@ -619,7 +634,9 @@ int main(int argc, char** argv) {
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(simplify_input);
       const nlohmann::json report =
-          writing_failure_report(simplify_report, [&] { return run_simplify_stage(mesh, simplify_options(config), logger); });
+          naming_input(simplify_input, [&] {
+            return writing_failure_report(simplify_report, [&] { return run_simplify_stage(mesh, simplify_options(config), logger); });
+          });
       write_surface_warning_of_lost_labels(mesh, simplify_output, logger);
       write_report_file(simplify_report, report);
       const auto& result = report["simplification"];
@@ -641,7 +658,7 @@ int main(int argc, char** argv) {
                        "written by --mesh-output, not " + metric_input);
       }
       nlohmann::json report;
-      const MetricStageResult result = run_metric_stage(mesh, config, report, logger);
+      const MetricStageResult result = naming_input(metric_input, [&] { return run_metric_stage(mesh, config, report, logger); });
       write_medit_solution(to_solution(result.field), metric_output);
       if (metric_mesh_output) write_surface_warning_of_lost_labels(result.surface, *metric_mesh_output, logger);
       write_report_file(metric_report, report);
@@ -659,7 +676,8 @@ int main(int argc, char** argv) {
       finalize_case(config, "command line");
       SurfaceMesh mesh = read_surface(remesh_input);
       nlohmann::json report;
-      const MetricField field = writing_failure_report(remesh_report, [&] { return run_remesh_stage(mesh, config, report, logger); });
+      const MetricField field = naming_input(
+          remesh_input, [&] { return writing_failure_report(remesh_report, [&] { return run_remesh_stage(mesh, config, report, logger); }); });
       const std::string solution_output = std::filesystem::path(remesh_output).replace_extension(".sol").string();
       write_surface_warning_of_lost_labels(mesh, remesh_output, logger);
       write_medit_solution(to_solution(field), solution_output);
@@ -703,9 +721,10 @@ int main(int argc, char** argv) {
         write_report_file(volume_report, stage);
         throw Error(message);
       } catch (const Error& error) {
-        stage["error"] = error.what();
+        const std::string message = error.what();
+        stage["error"] = message.find(volume_input) != std::string::npos ? message : volume_input + ": " + message;
         write_report_file(volume_report, stage);
-        throw;
+        throw Error(stage["error"].get<std::string>());
       }
       warn_of_unused_names(tets, names, logger);
       write_volume(tets, volume_output, names);

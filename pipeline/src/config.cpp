@@ -4,12 +4,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "anatomesh/core/error.h"
+#include "anatomesh/mesh_io/surface_io.h"
+#include "anatomesh/mesh_io/volume_io.h"
 
 namespace anatomesh::pipeline {
 namespace {
@@ -267,6 +270,11 @@ void finalize_case(CaseConfig& config, const std::string& where) {
                   ".hausdorff_relative (fraction of the bounding-box diagonal), not both");
     }
   }
+  // 0 switches the graded run off; a growth factor below 1 would shrink the size inward.
+  if (const double gradation = config.get_real("volume.volume_gradation"); gradation != 0.0 && gradation < 1.0) {
+    throw Error(config.origin_or("volume.volume_gradation", where) + ": volume.volume_gradation (" + format_value(config.value("volume.volume_gradation")) +
+                ") must be 0 (off) or a growth factor from 1 to 10");
+  }
   for (const std::string section : {"metric", "remesh"}) {
     const std::string h_min = section + ".h_min", h_max = section + ".h_max";
     if (config.has_value(h_min) && config.has_value(h_max) && config.get_real(h_min) > config.get_real(h_max)) {
@@ -301,9 +309,21 @@ void finalize_case(CaseConfig& config, const std::string& where) {
   if (!is_plain_name(name)) throw Error(where + ": name '" + name + "' must be a plain folder name");
   // Outputs stay in the case folder: a path out of it let two cases of a batch overwrite each
   // other's files, or a config write anywhere.
+  // The format follows the extension: one no writer knows failed only after every stage had run.
   for (const char* key : {"surface_files", "volume_files"}) {
-    for (const std::string& file : config.get_string_list(std::string("output.") + key)) {
-      if (!is_plain_name(file)) throw Error(where + ": output." + key + ": '" + file + "' must be a plain file name (written in the case folder)");
+    const std::string qualified = std::string("output.") + key;
+    const std::vector<std::string> supported =
+        std::string_view(key) == "surface_files" ? supported_surface_extensions() : supported_volume_extensions();
+    for (const std::string& file : config.get_string_list(qualified)) {
+      if (!is_plain_name(file)) throw Error(where + ": " + qualified + ": '" + file + "' must be a plain file name (written in the case folder)");
+      std::string extension = std::filesystem::path(file).extension().string();
+      std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
+        std::string list;
+        for (const std::string& known : supported) list += (list.empty() ? "" : ", ") + known;
+        throw Error(config.origin_or(qualified, where) + ": " + qualified + ": '" + file + "' has no extension of a " +
+                    (std::string_view(key) == "surface_files" ? "surface" : "volume") + " format anatomesh writes (" + list + ")");
+      }
     }
   }
   if (config.has_value("output.openfoam_directory") && !is_plain_name(config.get_string("output.openfoam_directory"))) {

@@ -172,19 +172,44 @@ nlohmann::json image_json(const Image& image, const std::string& source, const L
           {"non_finite_voxels", non_finite}};
 }
 
-ExtractionOptions extraction_options(const CaseConfig& config, const Image& image) {
+namespace {
+std::string value_text(float value) {
+  std::ostringstream stream;
+  stream << value;
+  return stream.str();
+}
+}  // namespace
+
+ExtractionOptions extraction_options(const CaseConfig& config, const Image& image, const Logger& logger) {
   ExtractionOptions options;
+  std::size_t fractional = 0;  // voxels of a value that is no label (not an integer)
+  float fractional_example = 0.0f;
   if (!config.has_value("surface.labels") && !config.has_value("surface.threshold")) {
-    // Neither given: every label of the map other than background 0.
+    // Neither given: every label of the map above background 0. Only integer values are labels:
+    // rounded, a grey image's 1.5 and 2.7 became labels 2 and 3, which the extraction then
+    // reported missing.
     std::vector<bool> seen;
     for (float value : image.values) {
-      const long label = std::lround(value);
-      if (label <= 0 || label > 65535) continue;
-      if (static_cast<std::size_t>(label) >= seen.size()) seen.resize(static_cast<std::size_t>(label) + 1, false);
-      seen[static_cast<std::size_t>(label)] = true;
+      if (!std::isfinite(value)) continue;
+      if (value != std::floor(value)) {
+        if (fractional++ == 0) fractional_example = value;
+        continue;
+      }
+      if (value <= 0.0f || value > 65535.0f) continue;
+      const auto label = static_cast<std::size_t>(value);
+      if (label >= seen.size()) seen.resize(label + 1, false);
+      seen[label] = true;
     }
     for (std::size_t label = 1; label < seen.size(); ++label) {
       if (seen[label]) options.labels.push_back(static_cast<std::int32_t>(label));
+    }
+    if (options.labels.empty() && fractional > 0) {
+      throw Error(image_source(config) + ": not a label map: " + std::to_string(fractional) + " voxels hold values that are not integers (" +
+                  value_text(fractional_example) + ", ...) and none holds a label above 0; for a grey image give surface.threshold");
+    }
+    if (fractional > 0) {
+      logger.warning(image_source(config) + ": " + std::to_string(fractional) + " voxels hold values that are not integers (" +
+                     value_text(fractional_example) + ", ...); they belong to no label");
     }
   }
   for (std::int64_t label : config.get_integer_list("surface.labels")) options.labels.push_back(static_cast<std::int32_t>(label));
@@ -196,7 +221,7 @@ ExtractionOptions extraction_options(const CaseConfig& config, const Image& imag
   if (options.labels.empty() && !options.threshold) {
     // Neither given and no label in the map: say so, naming the image (the extraction's own
     // message asked for labels or a threshold, as if the user had left out a key).
-    throw Error(image_source(config) + ": no voxel holds a label (every value rounds to 0 or below): nothing to extract; "
+    throw Error(image_source(config) + ": no voxel holds a label above 0: nothing to extract; "
                 "for a grey image give surface.threshold");
   }
   return options;
@@ -795,7 +820,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       for (const auto& file : files) {
         report["inputs"].push_back(nlohmann::json{{"path", file.string()}, {"sha256", sha256_file(file)}});
       }
-      SliceInput prepared = read_slice_input(config, slice_kind, input);
+      SliceInput prepared = read_slice_input(config, slice_kind, input, logger);
       image = std::move(prepared.image);
       slice_inside = std::move(prepared.inside);
       have_image = true;
@@ -855,7 +880,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     bool surface_capped = false;  // volume.cap_open_ends already applied (before the remesh stage)
     // What counts as inside, decided once: without labels or threshold it scans every voxel.
     const ExtractionOptions inside =
-        slice_inside ? *slice_inside : (have_image ? extraction_options(config, image) : ExtractionOptions{});
+        slice_inside ? *slice_inside : (have_image ? extraction_options(config, image, logger) : ExtractionOptions{});
     // A stage that broke a promise leaves its measurements in the report before the case fails.
     const auto keeping_failure_report = [&report](nlohmann::json& stage_json, const auto& run) {
       try {
@@ -930,6 +955,26 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
         try {
           volume = run_volume_stage(surface, config, stage_json, logger, metric_solution ? &*metric_solution : nullptr, surface_capped);
           if (metric_solution && stage_json.value("size_source", "") == "metric stage") stage_json["size_source"] = metric_sizes_from;
+          // Labels of a label map that touch inside the object share one subdomain, which takes the
+          // largest of them by area: the surface is their union's boundary, with no interface
+          // between them. A user meshing organs asked for a region each, and hears of it.
+          if (inside.labels.size() > 1 && !inside.threshold) {
+            const std::set<std::int32_t> regions(volume.region_labels.begin(), volume.region_labels.end());
+            nlohmann::json without_region = nlohmann::json::array();
+            std::string missing;
+            for (const std::int32_t label : labels_on(surface)) {
+              if (std::find(inside.labels.begin(), inside.labels.end(), label) == inside.labels.end() || regions.count(label)) continue;
+              without_region.push_back(label);
+              missing += (missing.empty() ? "" : " ") + std::to_string(label);
+            }
+            if (!without_region.empty()) {
+              stage_json["labels_without_region"] = without_region;
+              logger.warning(result.name + ": label(s) " + missing +
+                             " have no region of their own in the volume: labels that touch inside the object share the subdomain "
+                             "they bound, which takes the largest of them by area (the surface is the boundary of their union); "
+                             "their triangles keep their face ids");
+            }
+          }
         } catch (const SurfaceRejectedError& rejected) {
           // The one file a failed case leaves besides report.json: what the user must repair.
           const std::filesystem::path findings = result.output_directory / "volume.preflight.vtp";
@@ -991,7 +1036,8 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     result.outputs.clear();
     // Nor a previous run's meshes beside this run's failed report: they would pass for its
     // results (a re-run that failed left volume.vtu of the run before, with a report saying
-    // there are no outputs). The OpenFOAM folder may hold the user's own settings and stays.
+    // there are no outputs). Of the OpenFOAM case only its constant/polyMesh goes, the folder a
+    // write replaces whole; the rest of the case (system/, the user's own settings) stays.
     std::vector<std::string> names = config.get_string_list("output.surface_files");
     for (const std::string& file : config.get_string_list("output.volume_files")) names.push_back(file);
     for (const char* file : {kMetricMesh, kMetricSolution, kComputationalMesh, kComputationalSolution}) names.emplace_back(file);
@@ -1000,6 +1046,14 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
       const std::filesystem::path stale = result.output_directory / name;
       std::error_code error;
       if (std::filesystem::is_regular_file(stale, error) && std::filesystem::remove(stale, error)) removed.push_back(stale.string());
+    }
+    if (config.has_value("output.openfoam_directory")) {
+      const std::filesystem::path poly_mesh =
+          result.output_directory / config.get_string("output.openfoam_directory") / "constant" / "polyMesh";
+      std::error_code error;
+      if (std::filesystem::is_directory(poly_mesh, error) && std::filesystem::remove_all(poly_mesh, error) > 0 && !error) {
+        removed.push_back(poly_mesh.string());
+      }
     }
     if (!removed.empty()) {
       report["stale_outputs_removed"] = removed;

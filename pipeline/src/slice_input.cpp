@@ -56,7 +56,7 @@ std::vector<std::filesystem::path> slice_input_files(const CaseConfig& config, S
   return slice_stack_files(input, slice_stack_options(config));
 }
 
-SliceInput read_slice_input(const CaseConfig& config, SliceInputKind kind, const std::filesystem::path& input) {
+SliceInput read_slice_input(const CaseConfig& config, SliceInputKind kind, const std::filesystem::path& input, const Logger& logger) {
   SliceInput result;
   if (kind == SliceInputKind::kContours) {
     const ContourStack stack = read_contours(input);
@@ -81,7 +81,7 @@ SliceInput read_slice_input(const CaseConfig& config, SliceInputKind kind, const
     return result;
   }
   const Image stack = read_slice_stack(input, slice_stack_options(config));
-  const ExtractionOptions inside = extraction_options(config, stack);
+  const ExtractionOptions inside = extraction_options(config, stack, logger);
   result.report = {{"slices", stack.size[2]},
                    {"slice_size", {stack.size[0], stack.size[1]}},
                    {"spacing_mm", {stack.spacing.x, stack.spacing.y, stack.spacing.z}}};

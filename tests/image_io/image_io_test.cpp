@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -306,6 +308,77 @@ TEST(ReadImageErrors, TruncatedNiftiIsRefused) {
   const std::string compressed = testing::read_text_file(folder / "whole.nii.gz");
   write_text_file(folder / "cut.nii.gz", compressed.substr(0, compressed.size() / 2));
   expect_error([&] { read_image(folder / "cut.nii.gz"); }, {"cut.nii.gz"});
+}
+
+// A NIfTI-1 file written byte by byte: 4 x 3 x 2 int16 voxels (value i + 4 j + 12 k), voxel size
+// 0.5 x 1 x 2 mm, no qform or sform unless the caller sets them in the returned header.
+struct HandNifti {
+  std::string header = std::string(352, '\0');
+  template <class Value>
+  void put(std::size_t offset, Value value) { std::memcpy(header.data() + offset, &value, sizeof(Value)); }
+  HandNifti() {
+    put<std::int32_t>(0, 348);
+    const std::int16_t dim[8] = {3, 4, 3, 2, 1, 1, 1, 1};
+    for (int i = 0; i < 8; ++i) put<std::int16_t>(40 + 2 * i, dim[i]);
+    put<std::int16_t>(70, 4);   // NIFTI_TYPE_INT16
+    put<std::int16_t>(72, 16);  // bitpix
+    const float pixdim[8] = {1.0f, 0.5f, 1.0f, 2.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    for (int i = 0; i < 8; ++i) put<float>(76 + 4 * i, pixdim[i]);
+    put<float>(108, 352.0f);  // vox_offset
+    std::memcpy(header.data() + 344, "n+1", 4);
+  }
+  void write(const fs::path& path) const {
+    std::string bytes = header;
+    for (std::int16_t value = 0; value < 24; ++value) bytes.append(reinterpret_cast<const char*>(&value), 2);
+    write_text_file(path, bytes);
+  }
+};
+
+// Integer voxels with an intensity scaling (the usual CT layout, scl_inter = -1024) were refused as
+// cut short: the length check counted ITK's rescaled floats, not the file's int16. They are read,
+// scaled.
+TEST(ReadImage, ScaledIntegerNiftiIsReadScaled) {
+  const TemporaryDirectory folder;
+  HandNifti nifti;
+  nifti.put<float>(112, 2.0f);      // scl_slope
+  nifti.put<float>(116, -1024.0f);  // scl_inter
+  nifti.write(folder / "ct.nii");
+  const Image image = read_image(folder / "ct.nii");
+  ASSERT_EQ(image.voxel_count(), 24u);
+  EXPECT_FLOAT_EQ(image.values[image.linear_index(3, 2, 1)], 2.0f * 23.0f - 1024.0f);
+  EXPECT_FLOAT_EQ(image.values[0], -1024.0f);
+  EXPECT_DOUBLE_EQ(image.spacing[0], 0.5);
+  EXPECT_DOUBLE_EQ(image.spacing[2], 2.0);
+}
+
+// A NaN in the sform aborted the process inside ITK (exit 134, no message; a batch died with it),
+// and a voxel size of 0 was read as 1 mm. Both are refused, naming the field.
+TEST(ReadImageErrors, NiftiGeometryThatIsNotANumberIsRefused) {
+  const TemporaryDirectory folder;
+  {
+    HandNifti nifti;
+    nifti.put<std::int16_t>(254, 2);  // sform_code
+    const float srow[12] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    for (int i = 0; i < 12; ++i) nifti.put<float>(280 + 4 * i, srow[i]);
+    nifti.write(folder / "nan_sform.nii");
+    expect_error([&] { read_image(folder / "nan_sform.nii"); }, {"nan_sform.nii", "sform", "srow_x[0]", "finite"});
+  }
+  {
+    HandNifti nifti;
+    nifti.put<std::int16_t>(252, 1);  // qform_code
+    nifti.put<float>(272, std::numeric_limits<float>::infinity());  // qoffset_y
+    nifti.write(folder / "inf_qform.nii");
+    expect_error([&] { read_image(folder / "inf_qform.nii"); }, {"inf_qform.nii", "qoffset_y"});
+  }
+  {
+    HandNifti nifti;
+    nifti.put<float>(80, 0.0f);  // pixdim[1]
+    nifti.write(folder / "zero_size.nii");
+    expect_error([&] { read_image(folder / "zero_size.nii"); }, {"zero_size.nii", "pixdim[1]", "0"});
+  }
+  HandNifti sound;
+  sound.write(folder / "sound.nii");
+  EXPECT_EQ(read_image(folder / "sound.nii").voxel_count(), 24u);
 }
 
 TEST(ReadImageErrors, MissingMetaDataFileIsNamed) {

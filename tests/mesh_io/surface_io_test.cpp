@@ -319,6 +319,56 @@ TEST(StlIo, TruncatedBinaryNamesFileAndByteCounts) {
   EXPECT_NE(message.find("654"), std::string::npos) << message;  // actual bytes
 }
 
+// A count smaller than the data read as a smaller, open mesh without a word (a probe's
+// tetrahedron with a count of 2 of its 4 triangles, in STL, OFF and PLY). Zero padding after the
+// announced triangles, which some exporters write, still reads.
+TEST(SurfaceIo, CountsSmallerThanTheDataAreRefused) {
+  TemporaryDirectory folder;
+  const auto cube = folder / "cube.stl";
+  write_surface(testing::make_cube(), cube);
+  std::string bytes = testing::read_text_file(cube);
+  const std::uint32_t ten = 10;
+  std::memcpy(bytes.data() + 80, &ten, 4);
+  write_text_file(folder / "short_count.stl", bytes);
+  std::string message = error_message([&] { read_surface(folder / "short_count.stl"); });
+  EXPECT_NE(message.find("short_count.stl"), std::string::npos) << message;
+  EXPECT_NE(message.find("announces 10 triangles"), std::string::npos) << message;
+  EXPECT_NE(message.find("room for 12"), std::string::npos) << message;
+  write_text_file(folder / "padded.stl", testing::read_text_file(cube) + std::string(16, '\0'));
+  EXPECT_EQ(read_surface(folder / "padded.stl").triangle_count(), 12u);
+
+  write_text_file(folder / "tetra.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n# end\n");
+  message = error_message([&] { read_surface(folder / "tetra.off"); });
+  EXPECT_NE(message.find("tetra.off"), std::string::npos) << message;
+  EXPECT_NE(message.find("line 9"), std::string::npos) << message;  // the third face
+  write_text_file(folder / "whole.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n# end\n\n");
+  EXPECT_EQ(read_surface(folder / "whole.off").triangle_count(), 4u);
+
+  const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                                 "element face COUNT\nproperty list uchar int vertex_indices\nend_header\n"
+                                 "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  std::string ply = ply_header;
+  ply.replace(ply.find("COUNT"), 5, "2");
+  write_text_file(folder / "tetra.ply", ply);
+  message = error_message([&] { read_surface(folder / "tetra.ply"); });
+  EXPECT_NE(message.find("tetra.ply"), std::string::npos) << message;
+  EXPECT_NE(message.find("line 16"), std::string::npos) << message;
+  ply = ply_header;
+  ply.replace(ply.find("COUNT"), 5, "4");
+  write_text_file(folder / "whole.ply", ply + "\n\n");
+  EXPECT_EQ(read_surface(folder / "whole.ply").triangle_count(), 4u);
+  // Binary: our own writer's file, and the same with a face record more than its count says.
+  write_surface(testing::make_cube(), folder / "cube.ply");
+  std::string binary = testing::read_text_file(folder / "cube.ply");
+  const std::size_t count_at = binary.find("element face 12");
+  ASSERT_NE(count_at, std::string::npos);
+  binary.replace(count_at, 15, "element face 11");
+  write_text_file(folder / "short_count.ply", binary);
+  message = error_message([&] { read_surface(folder / "short_count.ply"); });
+  EXPECT_NE(message.find("short_count.ply"), std::string::npos) << message;
+  EXPECT_NE(message.find("bytes from byte"), std::string::npos) << message;
+}
+
 TEST(StlIo, BinaryHeaderStartingWithSolidIsStillBinary) {
   TemporaryDirectory folder;
   const auto path = folder / "cube.stl";

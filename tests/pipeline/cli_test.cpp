@@ -4,8 +4,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <sstream>
 #include <set>
+#include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -39,6 +44,40 @@ TEST(Cli, HelpListsTheSubcommands) {
   const CommandResult surface_help = run_cli("surface --help", folder.path());
   EXPECT_NE(surface_help.output.find("--label"), std::string::npos);
   EXPECT_NE(surface_help.output.find("--largest-component"), std::string::npos);
+}
+
+// docs/config.md says every key of a section is a flag of its subcommand: the page's flag column
+// is checked against each subcommand's --help (remesh.metric_file's --metric-file did not exist).
+TEST(Cli, EveryFlagOfTheConfigTableIsASubcommandFlag) {
+  TemporaryDirectory folder;
+  const CommandResult docs = run_cli("config-docs", folder.path());
+  ASSERT_EQ(docs.exit_code, 0) << docs.output;
+  const std::map<std::string, std::string> subcommand_of = {
+      {"phantom", "phantom"}, {"surface", "surface"}, {"slices", "surface"}, {"contours", "surface"},
+      {"smooth", "smooth"},   {"simplify", "simplify"}, {"metric", "metric"}, {"remesh", "remesh"},
+      {"volume", "volume"},   {"reconstruct", "reconstruct"}};
+  std::map<std::string, std::string> help_of;
+  std::size_t checked = 0;
+  std::istringstream lines(docs.output);
+  for (std::string line; std::getline(lines, line);) {
+    // | `section.key` | type | unit | default | range | `--flag` or NAME (positional) | meaning |
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::string key = line.substr(3, line.find('`', 3) - 3);
+    const std::size_t dot = key.find('.');
+    if (dot == std::string::npos) continue;
+    const auto subcommand = subcommand_of.find(key.substr(0, dot));
+    if (subcommand == subcommand_of.end()) continue;
+    std::vector<std::string> cells;
+    for (std::size_t start = 1, bar; (bar = line.find(" | ", start)) != std::string::npos; start = bar + 3) cells.push_back(line.substr(start, bar - start));
+    ASSERT_GE(cells.size(), 6u) << line;
+    std::string flag = cells[5];
+    if (flag.find("(positional)") != std::string::npos) flag = flag.substr(0, flag.find(' '));
+    else flag = flag.substr(1, flag.size() - 2);  // `--flag`
+    if (!help_of.count(subcommand->second)) help_of[subcommand->second] = run_cli(subcommand->second + " --help", folder.path()).output;
+    EXPECT_NE(help_of[subcommand->second].find(flag), std::string::npos) << key << ": " << flag << " is not in `" << subcommand->second << " --help`";
+    ++checked;
+  }
+  EXPECT_GT(checked, 60u);
 }
 
 TEST(Cli, OneShotChainPhantomSurfaceSmoothVolumeInfo) {
@@ -162,6 +201,62 @@ TEST(Cli, AnEnclosedLabelIsWarnedOf) {
   const CommandResult result = run_cli("surface nested.nii.gz -o nested.vtp", folder.path());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("label(s) 2 have no triangle on the surface"), std::string::npos) << result.output;
+}
+
+// Two boxes of labels 3 and 7 that touch: the surface is their union's boundary, so the volume
+// has one region, labelled 3 (the larger by area). A probe found label 7 gone from the
+// tetrahedra with an info line only; `run` now warns and names it in the report.
+TEST(Cli, TouchingLabelsWithoutARegionOfTheirOwnAreWarnedOf) {
+  TemporaryDirectory folder;
+  const std::size_t nx = 30, ny = 22, nz = 20;
+  std::string voxels(nx * ny * nz, '\0');
+  for (std::size_t k = 0; k < nz; ++k) {
+    for (std::size_t j = 0; j < ny; ++j) {
+      for (std::size_t i = 0; i < nx; ++i) {
+        char& voxel = voxels[i + nx * (j + ny * k)];
+        if (i >= 4 && i < 14 && j >= 4 && j < 18 && k >= 4 && k < 16) voxel = 3;
+        if (i >= 14 && i < 26 && j >= 6 && j < 16 && k >= 5 && k < 14) voxel = 7;
+      }
+    }
+  }
+  write_text_file(folder / "boxes.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 30 22 20\nElementType = MET_UCHAR\nElementDataFile = boxes.raw\n");
+  write_text_file(folder / "boxes.raw", voxels);
+  write_text_file(folder / "boxes.yaml",
+                  "name: boxes\ninput: boxes.mhd\nstages: [surface, volume]\noutput: {surface_files: [s.vtp], volume_files: [v.vtu]}\n");
+  const CommandResult result = run_cli("run boxes.yaml", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("label(s) 7 have no region of their own"), std::string::npos) << result.output;
+  const nlohmann::json report = nlohmann::json::parse(read_text_file(folder / "anatomesh_output/boxes/report.json"));
+  nlohmann::json volume;
+  for (const auto& stage : report["stages"]) {
+    if (stage["stage"] == "volume") volume = stage;
+  }
+  ASSERT_TRUE(volume.is_object()) << report.dump(1);
+  EXPECT_EQ(volume["labels_without_region"], nlohmann::json::array({7})) << volume.dump(1);
+}
+
+// Errors that named no file, and a missing config that exited as a command-line error.
+TEST(Cli, StageErrorsNameTheInputAndAMissingConfigIsBadInput) {
+  TemporaryDirectory folder;
+  write_text_file(folder / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
+  CommandResult result = run_cli("volume open.obj -o v.vtu", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("open.obj: surface cannot be tetrahedralized"), std::string::npos) << result.output;
+  result = run_cli("run no_such.yaml", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("no_such.yaml: config file not found"), std::string::npos) << result.output;
+  // A grey image given as a label map: its values were rounded to labels that the extraction then
+  // reported missing ("labels 2 3 not found").
+  std::string values(8 * 8 * 8 * 4, '\0');
+  const float grey = 1.5f;
+  for (std::size_t v = 100; v < 200; ++v) std::memcpy(values.data() + 4 * v, &grey, 4);
+  write_text_file(folder / "grey.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\nElementDataFile = grey.raw\n");
+  write_text_file(folder / "grey.raw", values);
+  result = run_cli("surface grey.mhd -o grey.stl", folder.path());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.output.find("grey.mhd: not a label map: 100 voxels hold values that are not integers (1.5"), std::string::npos)
+      << result.output;
+  EXPECT_NE(result.output.find("surface.threshold"), std::string::npos) << result.output;
 }
 
 TEST(Cli, BadInputsFailCleanlyWithoutOutputs) {

@@ -67,6 +67,17 @@ TEST(Config, OutputFilesArePlainNamesInTheCaseFolder) {
   EXPECT_NO_THROW(parse("input: s.stl\noutput: {surface_files: [a.vtp, b.stl], openfoam_directory: foam}\n"));
 }
 
+// An output no writer knows, and a volume gradation inside the key's range but below 1, passed
+// `validate` and failed the case only after every stage had run (with TetGen's time spent).
+TEST(Config, OutputFormatsAndGradationAreCheckedWhenRead) {
+  EXPECT_NE(error_of("input: a.nii\noutput:\n  volume_files: [volume.stl]\n").find("case.yaml:3: output.volume_files: 'volume.stl'"),
+            std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\noutput:\n  surface_files: [s.xyz]\n").find(".vtp"), std::string::npos);
+  EXPECT_NE(error_of("input: a.nii\nvolume:\n  volume_gradation: 0.5\n").find("case.yaml:3: volume.volume_gradation (0.5)"),
+            std::string::npos);
+  EXPECT_NO_THROW(parse("input: a.nii\nvolume: {volume_gradation: 0}\noutput: {surface_files: [S.STL, s.Mesh], volume_files: [v.MSH]}\n"));
+}
+
 // yaml-cpp kept one of two equal keys without a word: `input` given twice meshed the second file.
 TEST(Config, ARepeatedKeyIsAnErrorWithItsLine) {
   testing::expect_error([] { parse("input: a.stl\ninput: b.stl\n"); }, {"case.yaml:2", "'input' appears twice"});

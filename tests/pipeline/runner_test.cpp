@@ -130,6 +130,26 @@ TEST(Runner, AFailedRunRemovesTheMeshesOfTheRunBefore) {
   EXPECT_EQ(failed.report["stale_outputs_removed"].size(), 2u);
 }
 
+// The OpenFOAM case's polyMesh of an earlier run went the same way only after a probe found it
+// left beside a failed report: the mesh goes, the case's own settings (system/) stay.
+TEST(Runner, AFailedRunRemovesTheOpenFoamMeshOfTheRunBefore) {
+  testing::TemporaryDirectory folder;
+  std::filesystem::create_directories(folder / "out/c/foam/constant/polyMesh");
+  std::filesystem::create_directories(folder / "out/c/foam/system");
+  testing::write_text_file(folder / "out/c/foam/constant/polyMesh/points", "the mesh of the run before");
+  testing::write_text_file(folder / "out/c/foam/system/controlDict", "the user's settings");
+  const Config bad = parse_config_text(
+      "name: c\noutput_directory: out\nstages: [surface, volume]\ninput: missing.nii.gz\n"
+      "output: {volume_files: [v.vtu], openfoam_directory: foam}\n",
+      "x.yaml", folder.path());
+  const CaseResult failed = run_case(bad.cases[0], null_logger());
+  EXPECT_FALSE(failed.success);
+  EXPECT_FALSE(std::filesystem::exists(folder / "out/c/foam/constant/polyMesh"));
+  EXPECT_TRUE(std::filesystem::exists(folder / "out/c/foam/system/controlDict"));
+  ASSERT_TRUE(failed.report.contains("stale_outputs_removed")) << failed.report.dump(1);
+  EXPECT_NE(failed.report["stale_outputs_removed"].dump().find("polyMesh"), std::string::npos) << failed.report.dump(1);
+}
+
 // An output that cannot be written (a file where the OpenFOAM folder goes, a folder where a mesh
 // file goes) fails the case before any stage runs, not after the meshing.
 TEST(Runner, UnwritableOutputsFailTheCaseBeforeItsStages) {

@@ -126,6 +126,7 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
   const std::string extension = image_extension(path);
   if (extension == ".mhd") require_meta_data_file(path, name);
   if (extension == ".png") check_png_structure(path, name);
+  if (extension == ".nii" || extension == ".nii.gz") check_nifti_file(path, name);
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();
@@ -133,9 +134,6 @@ Image read_with_itk(const fs::path& path, const std::string& name, const QuietIt
     throw Error(name + ": cannot read the image header: " + itk_message(exception));
   }
   check_image_information(*io, name);
-  if (extension == ".nii" || extension == ".nii.gz") {
-    check_nifti_data_length(path, io->GetImageSizeInBytes(), name);
-  }
   auto reader = itk::ImageFileReader<FloatImage>::New();
   reader->SetImageIO(io);
   reader->SetFileName(path.string());

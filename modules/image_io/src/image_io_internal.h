@@ -80,9 +80,12 @@ Image read_dicom_folder(const std::filesystem::path& folder);
 // here (then ITK's voxels are used). Throws Error on incomplete or corrupt compressed data.
 std::optional<std::vector<float>> read_compressed_meta_voxels(const std::filesystem::path& header_path, std::size_t voxel_count);
 
-// Throws Error naming `name` when the single-file NIfTI (.nii or .nii.gz) at `path` holds fewer
-// than `data_bytes` bytes of voxel data after its vox_offset, or its compressed stream is corrupt.
-void check_nifti_data_length(const std::filesystem::path& path, std::uint64_t data_bytes, const std::string& name);
+// Throws Error naming `name` when the single-file NIfTI (.nii or .nii.gz) at `path` holds less
+// voxel data after its vox_offset than its dimensions and datatype ask for, its compressed
+// stream is corrupt, or the numbers of its geometry are unusable (a non-finite sform or qform,
+// a voxel size that is zero or not finite where no sform gives one, a non-finite scaling).
+// Made before ITK reads the header.
+void check_nifti_file(const std::filesystem::path& path, const std::string& name);
 
 // Throws Error naming `name` unless the PNG at `path` is whole: every chunk within the file with
 // a matching CRC, IHDR first, image data and an IEND (libpng aborted the process on a cut file).

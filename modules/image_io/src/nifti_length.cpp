@@ -1,12 +1,16 @@
-// The length check of a NIfTI file's voxel data, which ITK's NIfTI reader does not make: a file
-// cut short read as a full image with the missing voxels zero (the helper's sphere phantom cut
-// after 600 of its 1000 voxel bytes gave a closed surface with a flat face where the data ended).
+// The checks of a NIfTI file that ITK's NIfTI reader does not make, before ITK reads it: the
+// length of its voxel data (a file cut short read as a full image with the missing voxels zero:
+// the helper's sphere phantom cut after 600 of its 1000 voxel bytes gave a closed surface with a
+// flat face where the data ended), and the numbers of its geometry (a NaN in the sform aborted
+// the process inside ITK; a voxel size of 0 was read as 1 mm).
 #include <zlib.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
+#include <sstream>
 #include <string>
 
 #include "image_io_internal.h"
@@ -35,7 +39,55 @@ class GzipFile {
 
 }  // namespace
 
-void check_nifti_data_length(const std::filesystem::path& path, std::uint64_t data_bytes, const std::string& name) {
+namespace {
+
+// The header fields this check reads, in host order.
+struct NiftiHeader {
+  std::uint64_t data_offset = 0;
+  std::uint64_t data_bytes = 0;
+  int dimensions = 0;
+  std::array<double, 8> pixdim{};
+  short qform_code = 0, sform_code = 0;
+  std::array<double, 6> quaternion{};  // quatern_b, c, d, qoffset_x, y, z
+  std::array<double, 12> srow{};
+  double slope = 0.0, intercept = 0.0;
+};
+
+template <class Value>
+Value read_field(const unsigned char* bytes, bool swapped) {
+  unsigned char copy[sizeof(Value)];
+  std::memcpy(copy, bytes, sizeof(Value));
+  if (swapped) std::reverse(copy, copy + sizeof(Value));
+  Value value;
+  std::memcpy(&value, copy, sizeof(Value));
+  return value;
+}
+
+std::string number_text(double value) {
+  std::ostringstream stream;
+  stream << value;
+  return stream.str();
+}
+
+// The voxel bytes the header's own datatype and dimensions ask for (not ITK's, which counts the
+// rescaled pixel type when scl_slope is set: a CT file with an intercept of -1024 was refused as
+// cut short).
+std::uint64_t voxel_bytes(const std::array<std::int64_t, 8>& dim, int bitpix, const std::string& name) {
+  if (dim[0] < 1 || dim[0] > 7) throw Error(name + ": the NIfTI header gives " + std::to_string(dim[0]) + " dimensions (1 to 7 allowed)");
+  if (bitpix <= 0 || bitpix % 8 != 0) throw Error(name + ": the NIfTI header gives " + std::to_string(bitpix) + " bits per voxel");
+  std::uint64_t count = 1;
+  for (int i = 1; i <= dim[0]; ++i) {
+    if (dim[i] < 1) throw Error(name + ": the NIfTI header gives dimension " + std::to_string(i) + " a size of " + std::to_string(dim[i]));
+    const auto size = static_cast<std::uint64_t>(dim[i]);
+    if (count > (std::uint64_t{1} << 50) / size) throw Error(name + ": the NIfTI header's dimensions give more voxels than can be read");
+    count *= size;
+  }
+  return count * static_cast<std::uint64_t>(bitpix / 8);
+}
+
+}  // namespace
+
+void check_nifti_file(const std::filesystem::path& path, const std::string& name) {
   const GzipFile file(path);
   if (file.get() == nullptr) throw Error(name + ": cannot open the file");
   std::array<unsigned char, 540> header{};
@@ -45,23 +97,74 @@ void check_nifti_data_length(const std::filesystem::path& path, std::uint64_t da
   std::memcpy(&header_size, header.data(), 4);
   const bool swapped = header_size != 348 && header_size != 540;
   if (swapped) header_size = swap32(header_size);
-  std::uint64_t data_offset = 0;
+  const unsigned char* h = header.data();
+  NiftiHeader fields;
+  std::array<std::int64_t, 8> dim{};
   if (header_size == 348) {
-    // NIfTI-1: vox_offset, a float at byte 108.
-    std::uint32_t bits = 0;
-    std::memcpy(&bits, header.data() + 108, 4);
-    if (swapped) bits = swap32(bits);
-    float offset = 0.0f;
-    std::memcpy(&offset, &bits, 4);
-    data_offset = offset >= 352.0f ? static_cast<std::uint64_t>(offset) : 352;
+    // NIfTI-1: dim (8 int16) at 40, bitpix at 72, pixdim (8 float) at 76, vox_offset at 108,
+    // scl_slope and scl_inter at 112 and 116, qform_code and sform_code at 252, the quaternion
+    // and its offset (6 float) at 256, srow_x, y, z (12 float) at 280.
+    for (int i = 0; i < 8; ++i) dim[i] = read_field<std::int16_t>(h + 40 + 2 * i, swapped);
+    fields.data_bytes = voxel_bytes(dim, read_field<std::int16_t>(h + 72, swapped), name);
+    for (int i = 0; i < 8; ++i) fields.pixdim[i] = read_field<float>(h + 76 + 4 * i, swapped);
+    const float offset = read_field<float>(h + 108, swapped);
+    fields.data_offset = offset >= 352.0f ? static_cast<std::uint64_t>(offset) : 352;
+    fields.slope = read_field<float>(h + 112, swapped);
+    fields.intercept = read_field<float>(h + 116, swapped);
+    fields.qform_code = read_field<std::int16_t>(h + 252, swapped);
+    fields.sform_code = read_field<std::int16_t>(h + 254, swapped);
+    for (int i = 0; i < 6; ++i) fields.quaternion[i] = read_field<float>(h + 256 + 4 * i, swapped);
+    for (int i = 0; i < 12; ++i) fields.srow[i] = read_field<float>(h + 280 + 4 * i, swapped);
   } else if (header_size == 540 && header_read >= 540) {
-    // NIfTI-2: vox_offset, an int64 at byte 168.
-    std::uint64_t offset = 0;
-    std::memcpy(&offset, header.data() + 168, 8);
-    if (swapped) offset = (static_cast<std::uint64_t>(swap32(static_cast<std::uint32_t>(offset))) << 32) | swap32(static_cast<std::uint32_t>(offset >> 32));
-    data_offset = offset;
+    // NIfTI-2: bitpix at 14, dim (8 int64) at 16, pixdim (8 double) at 104, vox_offset (int64) at
+    // 168, scl_slope and scl_inter (double) at 176 and 184, the quaternion and its offset
+    // (6 double) at 352, srow_x, y, z (12 double) at 400, qform_code and sform_code (int32) at 344.
+    for (int i = 0; i < 8; ++i) dim[i] = read_field<std::int64_t>(h + 16 + 8 * i, swapped);
+    fields.data_bytes = voxel_bytes(dim, read_field<std::int16_t>(h + 14, swapped), name);
+    for (int i = 0; i < 8; ++i) fields.pixdim[i] = read_field<double>(h + 104 + 8 * i, swapped);
+    fields.data_offset = static_cast<std::uint64_t>(std::max<std::int64_t>(read_field<std::int64_t>(h + 168, swapped), 0));
+    fields.slope = read_field<double>(h + 176, swapped);
+    fields.intercept = read_field<double>(h + 184, swapped);
+    fields.qform_code = static_cast<short>(read_field<std::int32_t>(h + 344, swapped));
+    fields.sform_code = static_cast<short>(read_field<std::int32_t>(h + 348, swapped));
+    for (int i = 0; i < 6; ++i) fields.quaternion[i] = read_field<double>(h + 352 + 8 * i, swapped);
+    for (int i = 0; i < 12; ++i) fields.srow[i] = read_field<double>(h + 400 + 8 * i, swapped);
   } else {
-    return;  // not a single-file NIfTI header this check knows (ITK has read it already)
+    return;  // not a single-file NIfTI header this check knows (ITK reads it, or refuses it)
+  }
+  fields.dimensions = static_cast<int>(dim[0]);
+  // The geometry ITK builds from the header: non-finite numbers there aborted the process inside
+  // ITK (a NaN in srow_x), and a voxel size of 0 was silently read as 1 mm.
+  const int spatial = std::min(fields.dimensions, 3);
+  if (fields.sform_code > 0) {
+    for (int i = 0; i < 12; ++i) {
+      if (!std::isfinite(fields.srow[i])) {
+        throw Error(name + ": the NIfTI header's sform (srow_" + std::string(1, "xyz"[i / 4]) + "[" + std::to_string(i % 4) +
+                    "]) is " + number_text(fields.srow[i]) + ", not a finite number");
+      }
+    }
+  }
+  if (fields.qform_code > 0) {
+    static constexpr const char* kQuaternionNames[6] = {"quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y", "qoffset_z"};
+    for (int i = 0; i < 6; ++i) {
+      if (!std::isfinite(fields.quaternion[i])) {
+        throw Error(name + ": the NIfTI header's qform (" + kQuaternionNames[i] + ") is " + number_text(fields.quaternion[i]) +
+                    ", not a finite number");
+      }
+    }
+  }
+  if (fields.sform_code <= 0) {
+    // Without an sform the voxel size is pixdim's (qform and the plain scaling alike).
+    for (int i = 1; i <= spatial; ++i) {
+      if (!std::isfinite(fields.pixdim[i]) || fields.pixdim[i] == 0.0) {
+        throw Error(name + ": the NIfTI header's voxel size pixdim[" + std::to_string(i) + "] is " + number_text(fields.pixdim[i]) +
+                    " (a finite, non-zero size in mm is needed)");
+      }
+    }
+  }
+  if (fields.slope != 0.0 && (!std::isfinite(fields.slope) || !std::isfinite(fields.intercept))) {
+    throw Error(name + ": the NIfTI header's intensity scaling (scl_slope " + number_text(fields.slope) + ", scl_inter " +
+                number_text(fields.intercept) + ") is not finite");
   }
   // Count what follows the header, a megabyte at a time.
   std::uint64_t total = static_cast<std::uint64_t>(header_read);
@@ -74,14 +177,15 @@ void check_nifti_data_length(const std::filesystem::path& path, std::uint64_t da
     }
     if (read == 0) break;
     total += static_cast<std::uint64_t>(read);
-    if (total >= data_offset + data_bytes) break;
+    if (total >= fields.data_offset + fields.data_bytes) break;
   }
   int code = 0;
   const char* message = gzerror(file.get(), &code);
   if (code != Z_OK && code != Z_STREAM_END) throw Error(name + ": the compressed data is corrupt (" + message + ")");
-  if (total < data_offset + data_bytes) {
-    throw Error(name + ": the image data is shorter than its header says (" + std::to_string(total > data_offset ? total - data_offset : 0) +
-                " of " + std::to_string(data_bytes) + " bytes after the header's offset " + std::to_string(data_offset) + ")");
+  if (total < fields.data_offset + fields.data_bytes) {
+    throw Error(name + ": the image data is shorter than its header says (" +
+                std::to_string(total > fields.data_offset ? total - fields.data_offset : 0) + " of " + std::to_string(fields.data_bytes) +
+                " bytes after the header's offset " + std::to_string(fields.data_offset) + ")");
   }
 }
 

@@ -76,6 +76,11 @@ TriangleSoup read_off(const std::filesystem::path& path) {
       soup.triangles.push_back({polygon[0], polygon[i], polygon[i + 1]});
     }
   }
+  // A face count smaller than the faces written read as a smaller, silently wrong mesh.
+  if (scanner.next_line(text)) {
+    fail(path, "line " + std::to_string(scanner.line()) + " follows the " + std::to_string(face_count) +
+                   " faces the header announces: the face count in the header is smaller than the data");
+  }
   return soup;
 }
 

@@ -1,5 +1,6 @@
 // Stanford PLY reading (ascii, binary little- and big-endian, any property types, unknown
 // elements and properties skipped) and binary little-endian writing with a per-face label.
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -196,6 +197,23 @@ class PlyValueReader {
     }
   }
 
+  // Where data other than white space follows the elements the header announced, a short
+  // description of where; nullopt when none does. A count smaller than the data read as a
+  // smaller, silently wrong mesh.
+  std::optional<std::string> data_after_elements() {
+    if (format_ == PlyFormat::kAscii) {
+      if (ascii_.at_end()) return std::nullopt;
+      const std::string_view token = ascii_.next_token();
+      return "'" + std::string(token.substr(0, 20)) + "' at line " + std::to_string(ascii_.line());
+    }
+    for (std::size_t i = offset_; i < bytes_.size(); ++i) {
+      if (!std::isspace(static_cast<unsigned char>(bytes_[i]))) {
+        return std::to_string(bytes_.size() - offset_) + " bytes from byte " + std::to_string(offset_);
+      }
+    }
+    return std::nullopt;
+  }
+
   // Skips one value without interpreting it.
   void skip(PlyType type) {
     if (format_ == PlyFormat::kAscii) {
@@ -366,6 +384,10 @@ TriangleSoup read_ply(const std::filesystem::path& path) {
     }
   }
   if (!have_vertices) fail(path, "PLY file has no vertex element");
+  if (const auto extra = reader.data_after_elements()) {
+    fail(path, "data follows the elements the header announces (" + *extra +
+                   "): an element count in the header is smaller than the data");
+  }
   return soup;
 }
 

@@ -1,4 +1,5 @@
 // STL reading (ASCII and binary, detected by content) with vertex welding, and binary writing.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -195,7 +196,15 @@ TriangleSoup read_stl(const std::filesystem::path& path, double merge_tolerance)
                    std::to_string(expected) + " bytes) but the file has " + std::to_string(bytes.size()) +
                    " bytes");
   }
-  // Trailing bytes after the last triangle: some exporters pad; the announced triangles are complete.
+  // Trailing bytes after the last triangle: some exporters pad, with zeros; the announced
+  // triangles are complete. Anything else there is more triangles than the count says, which
+  // read as a smaller, silently wrong mesh.
+  if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(expected), bytes.end(), [](char c) { return c != '\0'; })) {
+    fail(path, "binary STL: the header announces " + std::to_string(count) + " triangles (" + std::to_string(expected) +
+                   " bytes) but the file has " + std::to_string(bytes.size()) + " bytes, room for " +
+                   std::to_string((bytes.size() - kBinaryHeaderBytes) / kBinaryTriangleBytes) +
+                   " triangles: the count is smaller than the data");
+  }
   return read_binary_stl(bytes, path, merge_tolerance);
 }
 

@@ -388,7 +388,7 @@ TetMesh run_tetgen(const TetGenInput& input, const std::string& switches, double
     if (remaining.count() <= 0) {
       char seconds[32];
       std::snprintf(seconds, sizeof(seconds), "%g", timeout_seconds);
-      throw Error(who + " did not finish within " + seconds + " s (VolumeOptions.timeout_seconds) and was killed" +
+      throw Error(who + " did not finish within " + seconds + " s (the volume stage's timeout_seconds: volume.timeout_seconds, --timeout-seconds) and was killed" +
                   quote_output(console));
     }
     const int ready = ::poll(descriptors, 2, static_cast<int>(std::min<long long>(remaining.count() + 1, INT_MAX)));

@@ -52,8 +52,10 @@ std::filesystem::path resolve_path(const CaseConfig& config, const std::string& 
 
 // Each stage's options from the case's keys (the one place that maps keys to option fields).
 PhantomOptions phantom_options(const CaseConfig& config);
-// With neither surface.labels nor surface.threshold: every positive label present in `image`.
-ExtractionOptions extraction_options(const CaseConfig& config, const Image& image);
+// With neither surface.labels nor surface.threshold: every positive label present in `image`
+// (integer values only; voxels of other values are warned of, and an image of no label but such
+// values is refused as a grey image).
+ExtractionOptions extraction_options(const CaseConfig& config, const Image& image, const Logger& logger);
 // What a case's image is called in messages: its input file, or "the sphere phantom".
 std::string image_source(const CaseConfig& config);
 // The image's geometry for a report (size, spacing, origin, direction) and its count of voxels

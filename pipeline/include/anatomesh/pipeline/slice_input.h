@@ -42,6 +42,6 @@ struct SliceInput {
 // inside from surface.labels / surface.threshold, and, for thick slices, the shape-based
 // interpolation of slices.interpolation. Contours: the stack's signed distance field, inside
 // below 0. surface.largest_component is kept in both.
-SliceInput read_slice_input(const CaseConfig& config, SliceInputKind kind, const std::filesystem::path& input);
+SliceInput read_slice_input(const CaseConfig& config, SliceInputKind kind, const std::filesystem::path& input, const Logger& logger);
 
 }  // namespace anatomesh::pipeline
