@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
@@ -173,6 +174,25 @@ TEST(VolumeIo, ErrorsNameTheFile) {
 
   message = error_message([&] { write_volume(TetMesh{}, folder / "empty.mesh"); });
   EXPECT_NE(message.find("no tetrahedra"), std::string::npos) << message;
+
+  // A point that is not a number: refused when read (info reported it as `valid: false`) and
+  // when written.
+  write_volume(make_two_region_bar(), folder / "bar.msh");
+  std::string text = testing::read_text_file(folder / "bar.msh");
+  // The last node's coordinates are the line before $EndNodes (MSH 4.1 gives a block's tags, then
+  // its coordinates).
+  const std::size_t end_nodes = text.find("$EndNodes");
+  ASSERT_NE(end_nodes, std::string::npos);
+  const std::size_t line = text.rfind('\n', end_nodes - 2);
+  text.replace(line + 1, text.find(' ', line + 1) - line - 1, "nan");
+  write_text_file(folder / "nan.msh", text);
+  message = error_message([&] { read_volume(folder / "nan.msh"); });
+  EXPECT_NE(message.find("nan.msh"), std::string::npos) << message;
+  EXPECT_NE(message.find("not a finite number"), std::string::npos) << message;
+  broken = make_two_region_bar();
+  broken.points[1].y = std::numeric_limits<double>::infinity();
+  message = error_message([&] { write_volume(broken, folder / "infinite.vtu"); });
+  EXPECT_NE(message.find("point 1"), std::string::npos) << message;
 
   write_text_file(folder / "surface_only.mesh",
                   "MeshVersionFormatted 2\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 0 0\n0 1 0 0\nTriangles\n1\n1 2 3 1\nEnd\n");

@@ -329,6 +329,15 @@ TEST(Tetrahedralize, OptionsOutOfRangeAreRefused) {
   EXPECT_NE(error_message(surface, {.timeout_seconds = 0.0}).find("VolumeOptions.timeout_seconds"), std::string::npos);
 }
 
+// A bound of 1e-9 mm³ ran TetGen until its timeout, growing by about 47 MB/s: refused at once.
+TEST(Tetrahedralize, AVolumeBoundAskingForTooManyTetrahedraIsRefused) {
+  const auto surface = make_icosphere(2);
+  const std::string message = error_message(surface, {.max_volume_mm3 = 1e-9});
+  EXPECT_NE(message.find("max_volume"), std::string::npos) << message;
+  EXPECT_NE(message.find("asks for at least"), std::string::npos) << message;
+  EXPECT_NO_THROW(tetrahedralize_surface(surface, {.max_volume_mm3 = 0.05}));
+}
+
 TEST(Tetrahedralize, SurfaceWithDeletedSlotsIsCompacted) {
   // A cube whose triangle 0 is copied to a new slot 12 and then deleted: slot 0 is dead
   // and the volume must use the live triangles only.

@@ -2,6 +2,7 @@
 #include "anatomesh/mesh_io/volume_io.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "formats.h"
@@ -39,6 +40,14 @@ void check_volume(const TetMesh& mesh, const std::filesystem::path& path) {
   }
   check_elements(mesh.tetrahedra, mesh.points.size(), "tetrahedron", path);
   check_elements(mesh.boundary_triangles, mesh.points.size(), "boundary triangle", path);
+  // The surface readers refuse a point that is not a number; a volume's was read and reported
+  // only as `valid: false` with null volumes.
+  for (std::size_t p = 0; p < mesh.points.size(); ++p) {
+    const Vector3& point = mesh.points[p];
+    if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z)) {
+      fail(path, "point " + std::to_string(p) + " has a coordinate that is not a finite number");
+    }
+  }
 }
 
 }  // namespace

@@ -42,6 +42,10 @@ std::string number_text(double value) {
   return text;
 }
 
+// At least this many tetrahedra asked for by the volume bound is refused before TetGen runs
+// (a quality mesh has several times more; 20 million at that bound is over 10 GB).
+constexpr double kMostTetrahedra = 2.0e7;
+
 void check_options(const VolumeOptions& options) {
   auto refuse = [](const std::string& field, double value, const std::string& range) {
     throw Error("VolumeOptions." + field + " = " + number_text(value) + " is out of range: " + range);
@@ -374,6 +378,23 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
   }
   if (!options.surface_sizes.empty()) check_surface_sizes(surface, options.surface_sizes);
   if (options.preflight) preflight(surface, logger);
+  // A volume bound far below the mesh's size asks for more tetrahedra than memory holds: TetGen
+  // grew by about 47 MB/s until the timeout (a probe's max_volume of 1e-9 mm³). The enclosed
+  // volume over the bound is a lower bound of the count; refused above kMostTetrahedra.
+  if (options.max_volume_mm3 > 0.0) {
+    double enclosed = 0.0;
+    for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
+      if (!surface.is_triangle_alive(TriangleId(t))) continue;
+      const auto v = surface.triangle(TriangleId(t));
+      enclosed += dot(surface.position(VertexId(v[0])), cross(surface.position(VertexId(v[1])), surface.position(VertexId(v[2])))) / 6.0;
+    }
+    const double at_least = std::fabs(enclosed) / options.max_volume_mm3;
+    if (at_least > kMostTetrahedra) {
+      throw Error("a tetrahedron volume bound (max_volume) of " + number_text(options.max_volume_mm3) + " mm³ asks for at least " +
+                  number_text(at_least) + " tetrahedra in the " + number_text(std::fabs(enclosed)) + " mm³ enclosed, more than the " +
+                  number_text(kMostTetrahedra) + " this stage makes; give a larger bound");
+    }
+  }
 
   // The size field needs interior points to carry it, which only quality refinement makes.
   const bool graded = options.gradation > 0.0 && options.quality > 0.0;
