@@ -376,6 +376,14 @@ TEST(ReadImageErrors, NiftiGeometryThatIsNotANumberIsRefused) {
     nifti.write(folder / "zero_size.nii");
     expect_error([&] { read_image(folder / "zero_size.nii"); }, {"zero_size.nii", "pixdim[1]", "0"});
   }
+  {
+    // A NIfTI-2 header (its first field 540): ITK 5.2 reads none, and said the format was unknown.
+    HandNifti nifti;
+    nifti.header.resize(544, '\0');
+    nifti.put<std::int32_t>(0, 540);
+    nifti.write(folder / "version2.nii");
+    expect_error([&] { read_image(folder / "version2.nii"); }, {"version2.nii", "NIfTI-2", "NIfTI-1"});
+  }
   HandNifti sound;
   sound.write(folder / "sound.nii");
   EXPECT_EQ(read_image(folder / "sound.nii").voxel_count(), 24u);

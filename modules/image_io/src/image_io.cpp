@@ -119,14 +119,14 @@ void require_meta_data_file(const fs::path& header, const std::string& name) {
 
 // `path` is the file ITK opens; `name` the one the user gave, for messages.
 Image read_with_itk(const fs::path& path, const std::string& name, const QuietItk& quiet) {
+  const std::string extension = image_extension(path);
+  if (extension == ".nii" || extension == ".nii.gz") check_nifti_file(path, name);
   itk::ImageIOBase::Pointer io = itk::ImageIOFactory::CreateImageIO(path.string().c_str(), itk::IOFileModeEnum::ReadMode);
   if (!io) {
     throw Error(name + ": not an image format anatomesh can read (supported: " + kSupportedFormats + ")");
   }
-  const std::string extension = image_extension(path);
   if (extension == ".mhd") require_meta_data_file(path, name);
   if (extension == ".png") check_png_structure(path, name);
-  if (extension == ".nii" || extension == ".nii.gz") check_nifti_file(path, name);
   try {
     io->SetFileName(path.string());
     io->ReadImageInformation();

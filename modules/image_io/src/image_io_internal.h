@@ -83,8 +83,8 @@ std::optional<std::vector<float>> read_compressed_meta_voxels(const std::filesys
 // Throws Error naming `name` when the single-file NIfTI (.nii or .nii.gz) at `path` holds less
 // voxel data after its vox_offset than its dimensions and datatype ask for, its compressed
 // stream is corrupt, or the numbers of its geometry are unusable (a non-finite sform or qform,
-// a voxel size that is zero or not finite where no sform gives one, a non-finite scaling).
-// Made before ITK reads the header.
+// a voxel size that is zero or not finite where no sform gives one, a non-finite scaling), or it
+// is a NIfTI-2 file (which ITK 5.2 does not read). Made before ITK reads the header.
 void check_nifti_file(const std::filesystem::path& path, const std::string& name);
 
 // Throws Error naming `name` unless the PNG at `path` is whole: every chunk within the file with

@@ -115,20 +115,11 @@ void check_nifti_file(const std::filesystem::path& path, const std::string& name
     fields.sform_code = read_field<std::int16_t>(h + 254, swapped);
     for (int i = 0; i < 6; ++i) fields.quaternion[i] = read_field<float>(h + 256 + 4 * i, swapped);
     for (int i = 0; i < 12; ++i) fields.srow[i] = read_field<float>(h + 280 + 4 * i, swapped);
-  } else if (header_size == 540 && header_read >= 540) {
-    // NIfTI-2: bitpix at 14, dim (8 int64) at 16, pixdim (8 double) at 104, vox_offset (int64) at
-    // 168, scl_slope and scl_inter (double) at 176 and 184, the quaternion and its offset
-    // (6 double) at 352, srow_x, y, z (12 double) at 400, qform_code and sform_code (int32) at 344.
-    for (int i = 0; i < 8; ++i) dim[i] = read_field<std::int64_t>(h + 16 + 8 * i, swapped);
-    fields.data_bytes = voxel_bytes(dim, read_field<std::int16_t>(h + 14, swapped), name);
-    for (int i = 0; i < 8; ++i) fields.pixdim[i] = read_field<double>(h + 104 + 8 * i, swapped);
-    fields.data_offset = static_cast<std::uint64_t>(std::max<std::int64_t>(read_field<std::int64_t>(h + 168, swapped), 0));
-    fields.slope = read_field<double>(h + 176, swapped);
-    fields.intercept = read_field<double>(h + 184, swapped);
-    fields.qform_code = static_cast<short>(read_field<std::int32_t>(h + 344, swapped));
-    fields.sform_code = static_cast<short>(read_field<std::int32_t>(h + 348, swapped));
-    for (int i = 0; i < 6; ++i) fields.quaternion[i] = read_field<double>(h + 352 + 8 * i, swapped);
-    for (int i = 0; i < 12; ++i) fields.srow[i] = read_field<double>(h + 400 + 8 * i, swapped);
+  } else if (header_size == 540) {
+    // ITK 5.2's NIfTI reader (Debian's, which this build uses) knows NIfTI-1 only, and answered
+    // "not an image format anatomesh can read".
+    throw Error(name + ": a NIfTI-2 file, which this build's image reader (ITK 5.2) does not read; save it as NIfTI-1 "
+                "(nibabel: nib.save(nib.Nifti1Image(image.get_fdata(), image.affine), 'out.nii.gz'))");
   } else {
     return;  // not a single-file NIfTI header this check knows (ITK reads it, or refuses it)
   }
