@@ -208,19 +208,11 @@ TEST(Cli, AnEnclosedLabelIsWarnedOf) {
 // tetrahedra with an info line only; `run` now warns and names it in the report.
 TEST(Cli, TouchingLabelsWithoutARegionOfTheirOwnAreWarnedOf) {
   TemporaryDirectory folder;
-  const std::size_t nx = 30, ny = 22, nz = 20;
-  std::string voxels(nx * ny * nz, '\0');
-  for (std::size_t k = 0; k < nz; ++k) {
-    for (std::size_t j = 0; j < ny; ++j) {
-      for (std::size_t i = 0; i < nx; ++i) {
-        char& voxel = voxels[i + nx * (j + ny * k)];
-        if (i >= 4 && i < 14 && j >= 4 && j < 18 && k >= 4 && k < 16) voxel = 3;
-        if (i >= 14 && i < 26 && j >= 6 && j < 16 && k >= 5 && k < 14) voxel = 7;
-      }
-    }
-  }
-  write_text_file(folder / "boxes.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 30 22 20\nElementType = MET_UCHAR\nElementDataFile = boxes.raw\n");
-  write_text_file(folder / "boxes.raw", voxels);
+  anatomesh::testing::write_float_meta_image(folder.path(), "boxes", {30, 22, 20}, [](std::size_t i, std::size_t j, std::size_t k) {
+    if (i >= 4 && i < 14 && j >= 4 && j < 18 && k >= 4 && k < 16) return 3.0f;
+    if (i >= 14 && i < 26 && j >= 6 && j < 16 && k >= 5 && k < 14) return 7.0f;
+    return 0.0f;
+  });
   write_text_file(folder / "boxes.yaml",
                   "name: boxes\ninput: boxes.mhd\nstages: [surface, volume]\noutput: {surface_files: [s.vtp], volume_files: [v.vtu]}\n");
   const CommandResult result = run_cli("run boxes.yaml", folder.path());
@@ -247,11 +239,10 @@ TEST(Cli, StageErrorsNameTheInputAndAMissingConfigIsBadInput) {
   EXPECT_NE(result.output.find("no_such.yaml: config file not found"), std::string::npos) << result.output;
   // A grey image given as a label map: its values were rounded to labels that the extraction then
   // reported missing ("labels 2 3 not found").
-  std::string values(8 * 8 * 8 * 4, '\0');
-  const float grey = 1.5f;
-  for (std::size_t v = 100; v < 200; ++v) std::memcpy(values.data() + 4 * v, &grey, 4);
-  write_text_file(folder / "grey.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\nElementDataFile = grey.raw\n");
-  write_text_file(folder / "grey.raw", values);
+  anatomesh::testing::write_float_meta_image(folder.path(), "grey", {8, 8, 8}, [](std::size_t i, std::size_t j, std::size_t k) {
+    const std::size_t v = i + 8 * (j + 8 * k);
+    return v >= 100 && v < 200 ? 1.5f : 0.0f;
+  });
   result = run_cli("surface grey.mhd -o grey.stl", folder.path());
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.output.find("grey.mhd: not a label map: 100 voxels hold values that are not integers (1.5"), std::string::npos)

@@ -170,18 +170,27 @@ std::vector<SurfaceMesh> mesh_corpus() {
   return corpus;
 }
 
-void write_cube_image_with_three_nans(const std::filesystem::path& folder, const std::string& name) {
+void write_float_meta_image(const std::filesystem::path& folder, const std::string& name, std::array<std::size_t, 3> size,
+                            const std::function<float(std::size_t, std::size_t, std::size_t)>& value) {
   std::string voxels;
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i) {
-        float value = (i > 1 && i < 6 && j > 1 && j < 6 && k > 1 && k < 6) ? 1.0f : 0.0f;
-        if (k == 0 && j == 0 && i < 3) value = std::numeric_limits<float>::quiet_NaN();
-        voxels.append(reinterpret_cast<const char*>(&value), sizeof value);
+  voxels.reserve(4 * size[0] * size[1] * size[2]);
+  for (std::size_t k = 0; k < size[2]; ++k)
+    for (std::size_t j = 0; j < size[1]; ++j)
+      for (std::size_t i = 0; i < size[0]; ++i) {
+        const float voxel = value(i, j, k);
+        voxels.append(reinterpret_cast<const char*>(&voxel), sizeof voxel);
       }
   write_text_file(folder / (name + ".raw"), voxels);
-  write_text_file(folder / (name + ".mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_FLOAT\n"
-                                             "BinaryDataByteOrderMSB = False\nElementDataFile = " + name + ".raw\n");
+  write_text_file(folder / (name + ".mhd"), "ObjectType = Image\nNDims = 3\nDimSize = " + std::to_string(size[0]) + " " +
+                                             std::to_string(size[1]) + " " + std::to_string(size[2]) +
+                                             "\nElementType = MET_FLOAT\nBinaryDataByteOrderMSB = False\nElementDataFile = " + name + ".raw\n");
+}
+
+void write_cube_image_with_three_nans(const std::filesystem::path& folder, const std::string& name) {
+  write_float_meta_image(folder, name, {8, 8, 8}, [](std::size_t i, std::size_t j, std::size_t k) {
+    if (k == 0 && j == 0 && i < 3) return std::numeric_limits<float>::quiet_NaN();
+    return (i > 1 && i < 6 && j > 1 && j < 6 && k > 1 && k < 6) ? 1.0f : 0.0f;
+  });
 }
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -74,6 +76,11 @@ void expect_error(Function&& f, std::initializer_list<std::string> parts) {
 
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 std::string read_text_file(const std::filesystem::path& path);
+
+// folder/NAME.mhd + NAME.raw: a float image of the given size (spacing 1 mm, origin 0) whose voxel
+// (i, j, k) holds value(i, j, k).
+void write_float_meta_image(const std::filesystem::path& folder, const std::string& name, std::array<std::size_t, 3> size,
+                            const std::function<float(std::size_t, std::size_t, std::size_t)>& value);
 
 // folder/NAME.mhd + NAME.raw: an 8x8x8 float image, 1 inside a centred 4x4x4 cube and 0 around,
 // but its first three voxels NaN (voxels that are not numbers, as a masked map has).

@@ -1,9 +1,11 @@
 // Helpers shared by the image_io translation units: pixel conversion, atomic writes, the legacy VTK and DICOM paths.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -15,6 +17,18 @@
 #include "anatomesh/core/image.h"
 
 namespace anatomesh::image_io_detail {
+
+// A value of type Value stored at `bytes`, its bytes reversed first when `swapped` (the file's byte
+// order is not this machine's).
+template <class Value>
+Value load_value(const unsigned char* bytes, bool swapped) {
+  unsigned char copy[sizeof(Value)];
+  std::memcpy(copy, bytes, sizeof(Value));
+  if (swapped) std::reverse(copy, copy + sizeof(Value));
+  Value value;
+  std::memcpy(&value, copy, sizeof(Value));
+  return value;
+}
 
 enum class PixelType { kUint8, kInt16, kUint16, kFloat };
 

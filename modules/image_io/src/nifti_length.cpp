@@ -53,16 +53,6 @@ struct NiftiHeader {
   double slope = 0.0, intercept = 0.0;
 };
 
-template <class Value>
-Value read_field(const unsigned char* bytes, bool swapped) {
-  unsigned char copy[sizeof(Value)];
-  std::memcpy(copy, bytes, sizeof(Value));
-  if (swapped) std::reverse(copy, copy + sizeof(Value));
-  Value value;
-  std::memcpy(&value, copy, sizeof(Value));
-  return value;
-}
-
 std::string number_text(double value) {
   std::ostringstream stream;
   stream << value;
@@ -104,17 +94,17 @@ void check_nifti_file(const std::filesystem::path& path, const std::string& name
     // NIfTI-1: dim (8 int16) at 40, bitpix at 72, pixdim (8 float) at 76, vox_offset at 108,
     // scl_slope and scl_inter at 112 and 116, qform_code and sform_code at 252, the quaternion
     // and its offset (6 float) at 256, srow_x, y, z (12 float) at 280.
-    for (int i = 0; i < 8; ++i) dim[i] = read_field<std::int16_t>(h + 40 + 2 * i, swapped);
-    fields.data_bytes = voxel_bytes(dim, read_field<std::int16_t>(h + 72, swapped), name);
-    for (int i = 0; i < 8; ++i) fields.pixdim[i] = read_field<float>(h + 76 + 4 * i, swapped);
-    const float offset = read_field<float>(h + 108, swapped);
+    for (int i = 0; i < 8; ++i) dim[i] = load_value<std::int16_t>(h + 40 + 2 * i, swapped);
+    fields.data_bytes = voxel_bytes(dim, load_value<std::int16_t>(h + 72, swapped), name);
+    for (int i = 0; i < 8; ++i) fields.pixdim[i] = load_value<float>(h + 76 + 4 * i, swapped);
+    const float offset = load_value<float>(h + 108, swapped);
     fields.data_offset = offset >= 352.0f ? static_cast<std::uint64_t>(offset) : 352;
-    fields.slope = read_field<float>(h + 112, swapped);
-    fields.intercept = read_field<float>(h + 116, swapped);
-    fields.qform_code = read_field<std::int16_t>(h + 252, swapped);
-    fields.sform_code = read_field<std::int16_t>(h + 254, swapped);
-    for (int i = 0; i < 6; ++i) fields.quaternion[i] = read_field<float>(h + 256 + 4 * i, swapped);
-    for (int i = 0; i < 12; ++i) fields.srow[i] = read_field<float>(h + 280 + 4 * i, swapped);
+    fields.slope = load_value<float>(h + 112, swapped);
+    fields.intercept = load_value<float>(h + 116, swapped);
+    fields.qform_code = load_value<std::int16_t>(h + 252, swapped);
+    fields.sform_code = load_value<std::int16_t>(h + 254, swapped);
+    for (int i = 0; i < 6; ++i) fields.quaternion[i] = load_value<float>(h + 256 + 4 * i, swapped);
+    for (int i = 0; i < 12; ++i) fields.srow[i] = load_value<float>(h + 280 + 4 * i, swapped);
   } else if (header_size == 540) {
     // ITK 5.2's NIfTI reader (Debian's, which this build uses) knows NIfTI-1 only, and answered
     // "not an image format anatomesh can read".

@@ -203,12 +203,7 @@ std::size_t pixel_bytes(const std::string& type) {
 
 template <class T>
 float decode(const unsigned char* bytes, bool swap) {
-  unsigned char buffer[sizeof(T)];
-  std::memcpy(buffer, bytes, sizeof(T));
-  if (swap) std::reverse(buffer, buffer + sizeof(T));
-  T value;
-  std::memcpy(&value, buffer, sizeof(T));
-  return static_cast<float>(value);
+  return static_cast<float>(load_value<T>(bytes, swap));
 }
 
 struct Slice {
