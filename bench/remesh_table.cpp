@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %d iterations, %zu splits %zu collapses %zu flips %zu relocations; input unit edges %.1f%%, support %.2f s, metric %.2f s\n",
                    argv[i], report.iterations_run, report.split_count, report.collapse_count, report.flip_count, report.relocation_count,
                    100.0 * report.input_unit_mesh.fraction_unit_edges, report.support_seconds, metric_report.seconds);
-      std::fprintf(stderr, "%s: repairs: %zu ridge merges, %zu caps folded, %zu double cap folds, %zu middle collapses, %zu chord splits\n", argv[i],
-                   report.ridge_merge_count, report.cap_fold_count, report.double_cap_fold_count, report.middle_collapse_count,
+      std::fprintf(stderr, "%s: repairs: %zu ridge merges (%zu after unlinking flips), %zu caps folded, %zu double cap folds, %zu middle collapses, %zu chord splits\n", argv[i],
+                   report.ridge_merge_count, report.unlinked_merge_count, report.cap_fold_count, report.double_cap_fold_count, report.middle_collapse_count,
                    report.chord_split_count);
       std::fprintf(stderr, "  lengths:");
       for (std::size_t b = 0; b < unit.length_histogram.size(); ++b) std::fprintf(stderr, " %zu", unit.length_histogram[b]);

@@ -563,6 +563,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
                                {"flips", report.flip_count},
                                {"relocations", report.relocation_count},
                                {"ridge_merges", report.ridge_merge_count},
+                               {"unlinked_merges", report.unlinked_merge_count},
                                {"cap_folds", report.cap_fold_count},
                                {"double_cap_folds", report.double_cap_fold_count},
                                {"middle_collapses", report.middle_collapse_count},

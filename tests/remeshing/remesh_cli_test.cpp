@@ -194,6 +194,25 @@ TEST(RemeshStage, LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged) {
   EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
 }
 
+// The frog's label 13 at 0.1%, through the config with the defaults: its geometric mesh has thin
+// fins folded back within ε, where two ridge lines leave a corner at 6.7° around a sliver (0.200)
+// whose merge the link condition refused (its two ends shared a third neighbour across the fin).
+// Flipping that neighbour's edge away first lets the merge through: no triangle below issue 5's
+// 0.3 (measured 0.319), every promise kept.
+TEST(RemeshStage, RidgeMergesRefusedByTheLinkConditionAreUnlinkedFirst) {
+  const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
+  if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  const CaseRun run = run_surface_to_remesh_case(folder, "label13", image,
+                                                 "surface: {labels: [13], largest_component: true}\n"
+                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
+  const auto& stage = run.last_stage;
+  expect_remesh_promises_kept(stage);
+  EXPECT_GT(stage["remeshing"]["unlinked_merges"].get<std::size_t>(), 0u);
+  EXPECT_GE(stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
+}
+
 // Corner proximity is on by default; where the points it adds on the smooth support grow a label's
 // area past the stage's 1% bound (the frog's label 4 at 0.5%: +1.57% against the chordal geometric
 // mesh), the stage meshes again without it, says so and keeps its promises. Measured: 653k

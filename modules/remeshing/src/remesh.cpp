@@ -214,7 +214,7 @@ class Remesher {
     return field;
   }
 
-  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, caps_folded = 0, double_caps_folded = 0,
+  std::size_t splits = 0, collapses = 0, flips = 0, relocations = 0, ridge_merges = 0, unlinked_merges = 0, caps_folded = 0, double_caps_folded = 0,
               middle_collapses = 0, chord_splits = 0;
   // The longest edge a collapse may make (kCollapseLongEdge at first, √2 once the sizes settled,
   // kRepairCollapseLongEdge in the repair pass).
@@ -772,6 +772,8 @@ class Remesher {
   bool try_collapse_to_middle(Corner c, bool short_edge = false);
   bool try_flip(Corner c, double required_gain);
   bool try_relocate(VertexId v, TriangleId toward = TriangleId::invalid());
+  // The ridge merge of c's edge after flipping away the edges that make the link condition refuse it.
+  bool try_unlink_and_merge(Corner c);
   // To `fraction` of the line's path between v's two line neighbours (the middle by default).
   bool try_relocate_on_line(VertexId v, double fraction = 0.5);
   // The common end of both moves: v (whose ball is ball_) to moved_to with its new metric, normal
@@ -956,6 +958,36 @@ bool Remesher<Kind>::try_split_off_centre(TriangleId t, SplitPlace place) {
   std::sort(cuts.begin(), cuts.begin() + count, [](const Cut& x, const Cut& y) { return x.predicted > y.predicted; });
   for (int k = 0; k < std::min(count, 3); ++k) {
     if (try_split(M::corner(t, cuts[k].edge), current, cuts[k].fraction, place)) return true;
+  }
+  return false;
+}
+
+template <class Kind>
+bool Remesher<Kind>::try_unlink_and_merge(Corner c) {
+  const Corner o = mesh_.opposite(c);
+  if (!o.valid() || !collapse_merges_ridge_lines(mesh_, c) || check_collapse(mesh_, c) != TopologyRefusal::kLinkCondition) return false;
+  const VertexId x = mesh_.vertex(M::next(c)), y = mesh_.vertex(M::prev(c));
+  const VertexId apex = mesh_.vertex(c), other_apex = mesh_.vertex(o);
+  // The neighbours of x that are also y's, the two apexes aside.
+  VertexId shared[4];
+  int count = 0;
+  mesh_.for_each_corner_around(x, [&](Corner k) {
+    const VertexId w = mesh_.vertex(M::next(k));
+    if (w == y || w == apex || w == other_apex || count == 4) return;
+    if (find_edge(y, w).valid() || find_edge(w, y).valid()) shared[count++] = w;
+  });
+  for (int i = 0; i < count; ++i) {
+    for (const VertexId end : {x, y}) {
+      Corner edge = find_edge(end, shared[i]);
+      if (!edge.valid()) edge = find_edge(shared[i], end);
+      // Gain 0: the flip need not raise the quality, only keep every check (the floor among them).
+      if (edge.valid() && try_flip(edge, 0.0)) {
+        if (check_collapse(mesh_, c) == TopologyRefusal::kLinkCondition) continue;
+        const bool merged = try_collapse(c, true) || try_collapse(mesh_.opposite(c), true);
+        if (merged) ++unlinked_merges;
+        return merged;
+      }
+    }
   }
   return false;
 }
@@ -1494,6 +1526,14 @@ std::size_t Remesher<Kind>::repair_pass() {
       const Corner o = mesh_.opposite(c);
       repaired = try_collapse(c, true) || (o.valid() && try_collapse(o, true));
     }
+    // A merge the link condition refuses: its ends share a neighbour besides the two apexes (the
+    // thin fins of a crumpled geometric mesh, where the surface folds back within ε). An edge to
+    // that neighbour is flipped away when that flip is sound on its own (no triangle below the
+    // floor), and the merge is tried again.
+    for (int i = 0; i < 3 && !repaired; ++i) {
+      if (!mesh_.is_triangle_alive(TriangleId(t))) break;
+      repaired = try_unlink_and_merge(M::corner(TriangleId(t), i));
+    }
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_fold_cap_onto_line(TriangleId(t));
     if (!repaired && mesh_.is_triangle_alive(TriangleId(t))) repaired = try_fold_both_caps_onto_line(TriangleId(t));
     for (int i = 0; i < 3 && !repaired; ++i) {
@@ -1649,6 +1689,7 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
   report.split_count = remesher.splits;
   report.collapse_count = remesher.collapses;
   report.ridge_merge_count = remesher.ridge_merges;
+  report.unlinked_merge_count = remesher.unlinked_merges;
   report.cap_fold_count = remesher.caps_folded;
   report.double_cap_fold_count = remesher.double_caps_folded;
   report.middle_collapse_count = remesher.middle_collapses;

@@ -96,6 +96,9 @@ struct RemeshReport {
   // Repair-pass collapses that merged two ridge lines around a sliver (collapse_merges_ridge_lines);
   // counted in collapse_count too.
   std::size_t ridge_merge_count = 0;
+  // Of those, the merges made after flipping away an edge that made the link condition refuse
+  // them (a thin fin of the geometric mesh folded back within ε).
+  std::size_t unlinked_merge_count = 0;
   // Repair-pass caps whose long ridge edge was flipped away, their obtuse vertex moved onto the
   // ridge's curve (counted in flip_count too).
   std::size_t cap_fold_count = 0;
