@@ -9,7 +9,8 @@
 // than 1/√2 or longer than √2 in the output metric by the tags of their ends (s smooth, l on a
 // feature line, c corner, j corner where three or more feature lines meet) and the edge's own
 // kind (plain, ridge, label interface, boundary). DIAGNOSE_QUALITY=1 lists the triangles below
-// 0.3: their vertex and edge tags, edge lengths in mm and in the output metric, and centres.
+// 0.3 in the output metric (the table's Q min; the plain shape when isotropic): their quality,
+// vertex and edge tags, edge lengths in mm and in the output metric, and centres.
 // NORMAL_ANGLE=A sets the remesher's normal cone (default 45°), MIN_QUALITY=Q its quality floor (0.3).
 // SIMPLIFY_NORMAL_ANGLE=A, SIMPLIFY_MIN_QUALITY=Q and SIMPLIFY_RIDGE_ANGLE=A set the geometric mesh's θ, quality floor and ridge angle.
 #include <cstdio>
@@ -187,7 +188,8 @@ int main(int argc, char** argv) {
         for (std::uint32_t t = 0; t < mesh.triangle_slot_count(); ++t) {
           const auto v = mesh.triangle(TriangleId(t));
           const Vector3 p[3] = {mesh.position(VertexId(v[0])), mesh.position(VertexId(v[1])), mesh.position(VertexId(v[2]))};
-          const double q = triangle_quality(p[0], p[1], p[2]);
+          // In the output metric, the quality issue 5 asks for (the plain shape when isotropic).
+          const double q = triangle_quality(p[0], p[1], p[2], result.metrics[v[0]], result.metrics[v[1]], result.metrics[v[2]]);
           if (q >= 0.3) continue;
           std::fprintf(stderr, "  bad %u q %.3f tags %d %d %d edges %d %d %d lengths %.4g %.4g %.4g mm, in the metric %.3g %.3g %.3g, at (%.4g %.4g %.4g)\n",
                        t, q, mesh.vertex_tags(VertexId(v[0])),
