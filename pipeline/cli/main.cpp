@@ -138,14 +138,15 @@ auto writing_failure_report(const std::optional<std::string>& report_path, Run&&
 
 // A stage's error that names no file gets the input's name in front: "surface cannot be
 // tetrahedralized: ..." left the user to guess which of a script's files it meant.
+std::string naming_input_in(const std::string& input, const std::string& message) {
+  return message.find(input) != std::string::npos ? message : input + ": " + message;
+}
 template <class Run>
 auto naming_input(const std::string& input, Run&& run) -> decltype(run()) {
   try {
     return run();
   } catch (const Error& error) {
-    const std::string message = error.what();
-    if (message.find(input) != std::string::npos) throw;
-    throw Error(input + ": " + message);
+    throw Error(naming_input_in(input, error.what()));
   }
 }
 
@@ -721,10 +722,10 @@ int main(int argc, char** argv) {
         write_report_file(volume_report, stage);
         throw Error(message);
       } catch (const Error& error) {
-        const std::string message = error.what();
-        stage["error"] = message.find(volume_input) != std::string::npos ? message : volume_input + ": " + message;
+        const std::string message = naming_input_in(volume_input, error.what());
+        stage["error"] = message;
         write_report_file(volume_report, stage);
-        throw Error(stage["error"].get<std::string>());
+        throw Error(message);
       }
       warn_of_unused_names(tets, names, logger);
       write_volume(tets, volume_output, names);

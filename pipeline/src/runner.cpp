@@ -117,6 +117,13 @@ PhantomOptions phantom_options(const CaseConfig& config) {
   return options;
 }
 
+// Ids for a message: "3 7 12".
+static std::string id_list(const std::set<std::int32_t>& ids) {
+  std::string text;
+  for (const std::int32_t id : ids) text += (text.empty() ? "" : " ") + std::to_string(id);
+  return text;
+}
+
 // The labels the live triangles of `surface` carry.
 static std::set<std::int32_t> labels_on(const SurfaceMesh& surface) {
   std::set<std::int32_t> labels;
@@ -140,19 +147,14 @@ void write_surface_warning_of_lost_labels(const SurfaceMesh& surface, const std:
 void warn_of_unused_names(const TetMesh& volume, const VolumeWriteOptions& names, const Logger& logger) {
   const std::set<std::int32_t> face_ids(volume.boundary_labels.begin(), volume.boundary_labels.end());
   const std::set<std::int32_t> regions(volume.region_labels.begin(), volume.region_labels.end());
-  const auto list = [](const std::set<std::int32_t>& ids) {
-    std::string text;
-    for (const std::int32_t id : ids) text += (text.empty() ? "" : " ") + std::to_string(id);
-    return text;
-  };
   for (const auto& [id, name] : names.face_names) {
     if (!face_ids.count(id)) {
-      logger.warning("volume.face_names: face id " + std::to_string(id) + " ('" + name + "') is not in the mesh; its face ids are " + list(face_ids));
+      logger.warning("volume.face_names: face id " + std::to_string(id) + " ('" + name + "') is not in the mesh; its face ids are " + id_list(face_ids));
     }
   }
   for (const auto& [id, name] : names.region_names) {
     if (!regions.count(id)) {
-      logger.warning("volume.region_names: region " + std::to_string(id) + " ('" + name + "') is not in the mesh; its regions are " + list(regions));
+      logger.warning("volume.region_names: region " + std::to_string(id) + " ('" + name + "') is not in the mesh; its regions are " + id_list(regions));
     }
   }
 }
@@ -247,12 +249,12 @@ SurfaceMesh extract_case_surface(const Image& image, const ExtractionOptions& op
   // (a nested shell's inner label) has no triangle on it, and a user should hear of that.
   if (!options.labels.empty()) {
     const std::set<std::int32_t> on_surface = labels_on(surface);
-    std::string missing;
+    std::set<std::int32_t> missing;
     for (const std::int32_t label : extraction.labels_found) {
-      if (!on_surface.count(label)) missing += (missing.empty() ? "" : " ") + std::to_string(label);
+      if (!on_surface.count(label)) missing.insert(label);
     }
     if (!missing.empty()) {
-      logger.warning(image_source(config) + ": label(s) " + missing +
+      logger.warning(image_source(config) + ": label(s) " + id_list(missing) +
                      " have no triangle on the surface: they are enclosed by the other selected labels (the surface is the "
                      "boundary of their union) or were dropped with the smaller components");
     }
@@ -961,16 +963,15 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
           // between them. A user meshing organs asked for a region each, and hears of it.
           if (inside.labels.size() > 1 && !inside.threshold) {
             const std::set<std::int32_t> regions(volume.region_labels.begin(), volume.region_labels.end());
-            nlohmann::json without_region = nlohmann::json::array();
-            std::string missing;
+            std::set<std::int32_t> without_region;
             for (const std::int32_t label : labels_on(surface)) {
-              if (std::find(inside.labels.begin(), inside.labels.end(), label) == inside.labels.end() || regions.count(label)) continue;
-              without_region.push_back(label);
-              missing += (missing.empty() ? "" : " ") + std::to_string(label);
+              if (std::find(inside.labels.begin(), inside.labels.end(), label) != inside.labels.end() && !regions.count(label)) {
+                without_region.insert(label);
+              }
             }
             if (!without_region.empty()) {
               stage_json["labels_without_region"] = without_region;
-              logger.warning(result.name + ": label(s) " + missing +
+              logger.warning(result.name + ": label(s) " + id_list(without_region) +
                              " have no region of their own in the volume: labels that touch inside the object share the subdomain "
                              "they bound, which takes the largest of them by area (the surface is the boundary of their union); "
                              "their triangles keep their face ids");
@@ -1058,7 +1059,7 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     }
     if (!removed.empty()) {
       report["stale_outputs_removed"] = removed;
-      logger.warning(result.name + ": removed " + std::to_string(removed.size()) + " output file(s) of an earlier run, which this failed run did not replace");
+      logger.warning(result.name + ": removed " + std::to_string(removed.size()) + " output(s) of an earlier run, which this failed run did not replace");
     }
   }
   report["success"] = result.success;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "anatomesh/core/error.h"
+#include "anatomesh/core/tet_mesh.h"
 #include "anatomesh/core/timer.h"
 #include "anatomesh/verification/self_intersection.h"
 #include "anatomesh/verification/surface_check.h"
@@ -386,7 +387,8 @@ TetMesh tetrahedralize_surface(const SurfaceMesh& surface, const VolumeOptions& 
     for (std::uint32_t t = 0; t < surface.triangle_slot_count(); ++t) {
       if (!surface.is_triangle_alive(TriangleId(t))) continue;
       const auto v = surface.triangle(TriangleId(t));
-      enclosed += dot(surface.position(VertexId(v[0])), cross(surface.position(VertexId(v[1])), surface.position(VertexId(v[2])))) / 6.0;
+      enclosed += tetrahedron_signed_volume(Vector3{}, surface.position(VertexId(v[0])), surface.position(VertexId(v[1])),
+                                            surface.position(VertexId(v[2])));
     }
     const double at_least = std::fabs(enclosed) / options.max_volume_mm3;
     if (at_least > kMostTetrahedra) {

@@ -128,20 +128,6 @@ struct PreparedTriangle {
     return planar_part(w, height_squared) <= squared_bound;
   }
 
-  // Whether p lies within sqrt(bound) of the plane and projects inside the triangle: the
-  // cheap half of `within`, without the edge distances that a point beside the triangle needs.
-  // A degenerate triangle answers false (its `within` decides).
-  bool within_over_interior(const Vector3& p, double squared_bound) const {
-    if (degenerate) return false;
-    const Vector3 w = p - a;
-    const double height = dot(w, unit_normal);
-    if (height * height > squared_bound) return false;
-    const double d20 = dot(w, ab), d21 = dot(w, ac);
-    const double v = (d11 * d20 - d01 * d21) * inverse_determinant;
-    const double t = (d00 * d21 - d01 * d20) * inverse_determinant;
-    return v >= 0.0 && t >= 0.0 && v + t <= 1.0;
-  }
-
   // p's squared height over the plane and the barycentric coordinates of its projection, in
   // one pass; only for a non-degenerate triangle.
   struct Projection {
@@ -152,23 +138,34 @@ struct PreparedTriangle {
   Projection project(const Vector3& p) const {
     const Vector3 w = p - a;
     const double height = dot(w, unit_normal);
-    const double d20 = dot(w, ab), d21 = dot(w, ac);
-    const double v = (d11 * d20 - d01 * d21) * inverse_determinant;
-    const double t = (d00 * d21 - d01 * d20) * inverse_determinant;
-    return {height * height, {1.0 - v - t, v, t}};
+    return {height * height, weights_of(w)};
+  }
+
+  // Whether p lies within sqrt(bound) of the plane and projects inside the triangle: the
+  // cheap half of `within`, without the edge distances that a point beside the triangle needs.
+  // A degenerate triangle answers false (its `within` decides).
+  bool within_over_interior(const Vector3& p, double squared_bound) const {
+    if (degenerate) return false;
+    const Vector3 w = p - a;
+    const double height = dot(w, unit_normal);
+    if (height * height > squared_bound) return false;  // before the barycentric work
+    const std::array<double, 3> weights = weights_of(w);
+    return weights[1] >= 0.0 && weights[2] >= 0.0 && weights[1] + weights[2] <= 1.0;
   }
 
   // Barycentric coordinates (of the corners a, b, c) of p's projection onto the triangle's plane;
   // only for a non-degenerate triangle.
-  std::array<double, 3> barycentric(const Vector3& p) const {
-    const Vector3 w = p - a;
+  std::array<double, 3> barycentric(const Vector3& p) const { return weights_of(p - a); }
+
+ private:
+  // The barycentric coordinates of the projection of a + w.
+  std::array<double, 3> weights_of(const Vector3& w) const {
     const double d20 = dot(w, ab), d21 = dot(w, ac);
     const double v = (d11 * d20 - d01 * d21) * inverse_determinant;
     const double t = (d00 * d21 - d01 * d20) * inverse_determinant;
     return {1.0 - v - t, v, t};
   }
 
- private:
   double planar_part(const Vector3& w, double height_squared) const {
     const double d20 = dot(w, ab), d21 = dot(w, ac);
     const double v = (d11 * d20 - d01 * d21) * inverse_determinant;
