@@ -124,18 +124,6 @@ void solve_edge_interior(GregoryPatch& patch, const std::array<Vector3, 3>& norm
   patch.interior[b][s] = 0.25 * d2 + 0.5 * (e2 + e3);
 }
 
-// The 15 multi-indices of a quartic triangle with 24/(i!j!k!).
-struct QuarticTerm {
-  std::array<int, 3> power;
-  double coefficient;
-};
-constexpr std::array<QuarticTerm, 15> kQuarticTerms{{
-    {{4, 0, 0}, 1}, {{0, 4, 0}, 1}, {{0, 0, 4}, 1},
-    {{3, 1, 0}, 4}, {{3, 0, 1}, 4}, {{1, 3, 0}, 4}, {{0, 3, 1}, 4}, {{1, 0, 3}, 4}, {{0, 1, 3}, 4},
-    {{2, 2, 0}, 6}, {{2, 0, 2}, 6}, {{0, 2, 2}, 6},
-    {{2, 1, 1}, 12}, {{1, 2, 1}, 12}, {{1, 1, 2}, 12},
-}};
-
 // Solves the symmetric 5x5 system a·x = b by Gaussian elimination with partial pivoting;
 // false when it is singular (fewer than five independent neighbours).
 bool solve_5x5(std::array<std::array<double, 5>, 5> a, std::array<double, 5> b, std::array<double, 5>& x) {
@@ -190,57 +178,87 @@ Vector3 fitted_normal(const Vector3& p, const Vector3& normal, const std::vector
 
 }  // namespace
 
+namespace {
+
+// One level of de Casteljau's reduction of a triangular Bézier net, in place: the points of degree
+// d - 1 from those of degree d, Q_{ijk} = λ_0 Q_{i+1,j,k} + λ_1 Q_{i,j+1,k} + λ_2 Q_{i,j,k+1}, with
+// the multi-index (i, j, d - i - j) at row i, column j (row i of degree d starts at
+// Σ_{r<i} (d + 1 - r)). A slot written (out(i, j) = in(i, j) − i) is never read again at its level.
+template <int degree>
+void reduce_level(std::array<Vector3, 15>& points, const std::array<double, 3>& lambda) {
+  constexpr auto in = [](int i, int j) { return (degree + 1) * i - i * (i - 1) / 2 + j; };
+  constexpr auto out = [](int i, int j) { return degree * i - i * (i - 1) / 2 + j; };
+#pragma GCC unroll 4
+  for (int i = 0; i < degree; ++i) {
+#pragma GCC unroll 4
+    for (int j = 0; i + j < degree; ++j) {
+      points[out(i, j)] = lambda[0] * points[in(i + 1, j)] + lambda[1] * points[in(i, j + 1)] + lambda[2] * points[in(i, j)];
+    }
+  }
+}
+
+}  // namespace
+
 PatchSample evaluate_patch(const GregoryPatch& patch, const std::array<double, 3>& lambda) {
-  // Powers λ_i^0..λ_i^4.
-  std::array<std::array<double, 5>, 3> power;
+  // The quartic's 15 control points, multi-index (i, j, 4 - i - j) at row i, column j (row i
+  // holds 5 - i points), with the three interior points blended for this λ; then de Casteljau's
+  // reduction to the three points of degree 1, Q_0, Q_1, Q_2: the position is Σ λ_i Q_i and the
+  // derivative in λ_i (the λ taken as independent) is 4 Q_i, plus, for the blended points, their
+  // Bernstein weight times the blend's own derivative. Term by term, with the classification of
+  // each multi-index at every call, this took a quarter of the remesher's instructions in
+  // closest-point walks (callgrind, the frog liver's computational mesh).
+  std::array<Vector3, 15> points;
+  const auto at = [](int i, int j) { return 5 * i - i * (i - 1) / 2 + j; };  // row i starts at Σ_{r<i} (5 - r)
   for (int i = 0; i < 3; ++i) {
-    power[i][0] = 1.0;
-    for (int e = 1; e <= 4; ++e) power[i][e] = power[i][e - 1] * lambda[i];
+    // Corner i: multi-index 4 at slot i.
+    std::array<int, 3> m{};
+    m[i] = 4;
+    points[at(m[0], m[1])] = patch.corner[i];
   }
-  Vector3 position;
-  std::array<Vector3, 3> partial;  // ∂/∂λ_i, the λ taken as independent
-  for (const QuarticTerm& term : kQuarticTerms) {
-    const auto& m = term.power;
-    const double value = term.coefficient * power[0][m[0]] * power[1][m[1]] * power[2][m[2]];
-    std::array<double, 3> derivative{};
-    for (int i = 0; i < 3; ++i) {
-      if (m[i] == 0) continue;
-      double product = term.coefficient * m[i] * power[i][m[i] - 1];
-      for (int j = 0; j < 3; ++j)
-        if (j != i) product *= power[j][m[j]];
-      derivative[i] = product;
+  for (int s = 0; s < 3; ++s) {
+    // Edge s (slot s at 0): edge[s][j - 1] has multiplicity j at slot b = s + 2 and 4 - j at a = s + 1.
+    const int edge_a = (s + 1) % 3, edge_b = (s + 2) % 3;
+    for (int j = 1; j <= 3; ++j) {
+      std::array<int, 3> m{};
+      m[edge_b] = j;
+      m[edge_a] = 4 - j;
+      points[at(m[0], m[1])] = patch.edge[s][j - 1];
     }
-    // Which control point: a corner, an edge point, or a blended interior point.
-    int zero_slot = -1, count_four = -1, count_two = -1;
-    for (int i = 0; i < 3; ++i) {
-      if (m[i] == 0) zero_slot = i;
-      if (m[i] == 4) count_four = i;
-      if (m[i] == 2) count_two = i;
-    }
-    Vector3 point;
-    std::array<Vector3, 3> point_partial{};
-    if (count_four >= 0) {
-      point = patch.corner[count_four];
-    } else if (zero_slot >= 0) {
-      const int s = zero_slot, b = (s + 2) % 3;
-      point = patch.edge[s][m[b] - 1];  // j = multiplicity of the edge's end slot b
-    } else {
-      const int a = count_two, x = (a + 1) % 3, y = (a + 2) % 3;
-      const Vector3& on_x = patch.interior[a][x];  // the version exact on edge x (λ_x = 0)
-      const Vector3& on_y = patch.interior[a][y];
-      const double sum = lambda[x] + lambda[y];
-      if (sum < 1e-100) {
-        point = 0.5 * (on_x + on_y);  // its basis function and derivatives vanish here
-      } else {
-        point = (lambda[x] * on_y + lambda[y] * on_x) / sum;
-        const double inverse_square = 1.0 / (sum * sum);
-        point_partial[x] = (lambda[y] * inverse_square) * (on_y - on_x);
-        point_partial[y] = (lambda[x] * inverse_square) * (on_x - on_y);
-      }
-    }
-    position += value * point;
-    for (int i = 0; i < 3; ++i) partial[i] += derivative[i] * point + value * point_partial[i];
   }
+  // The interior points (multiplicity 2 at slot a), each a blend of its two versions that is exact
+  // on the edges x and y: (λ_x P_y + λ_y P_x) / (λ_x + λ_y).
+  std::array<Vector3, 3> partial{};
+  for (int a = 0; a < 3; ++a) {
+    const int x = (a + 1) % 3, y = (a + 2) % 3;
+    std::array<int, 3> m{1, 1, 1};
+    m[a] = 2;
+    const Vector3& on_x = patch.interior[a][x];
+    const Vector3& on_y = patch.interior[a][y];
+    const double sum = lambda[x] + lambda[y];
+    Vector3& point = points[at(m[0], m[1])];
+    if (sum < 1e-100) {
+      point = 0.5 * (on_x + on_y);  // its basis function and derivatives vanish here
+      continue;
+    }
+    point = (lambda[x] * on_y + lambda[y] * on_x) / sum;
+    // Bernstein weight 12 λ_a² λ_x λ_y times the blend's derivative in λ_x and λ_y.
+    const double weight = 12.0 * lambda[a] * lambda[a] * lambda[x] * lambda[y];
+    const double inverse_square = weight / (sum * sum);
+    partial[x] += (lambda[y] * inverse_square) * (on_y - on_x);
+    partial[y] += (lambda[x] * inverse_square) * (on_x - on_y);
+  }
+  // De Casteljau in place, degree 4 → 3 → 2 → 1 (reduce_level, unrolled at compile time).
+  reduce_level<4>(points, lambda);
+  reduce_level<3>(points, lambda);
+  reduce_level<2>(points, lambda);
+  // Degree 1: out(i, j) = 2i - i(i-1)/2 + j: (0,0) → 0 is Q_2 (k = 1), (0,1) → 1 is Q_1, (1,0) → 2 is Q_0.
+  const Vector3& q0 = points[2];
+  const Vector3& q1 = points[1];
+  const Vector3& q2 = points[0];
+  const Vector3 position = lambda[0] * q0 + lambda[1] * q1 + lambda[2] * q2;
+  partial[0] += 4.0 * q0;
+  partial[1] += 4.0 * q1;
+  partial[2] += 4.0 * q2;
   return {position, partial[1] - partial[0], partial[2] - partial[0]};
 }
 

@@ -102,6 +102,21 @@ std::vector<Ball> enclosing_balls(const std::vector<Triangle>& triangles) {
 // 1-Lipschitz); so p's nearest triangle meets the tile's box grown by u + R (R the tile's reach
 // from p0), and the exact minimum over the triangles that meet that box is p's exact distance.
 // One box query per tile instead of one nearest-point search per sample.
+// The triangles of the other surface whose bounding boxes meet a box: a superset of those the
+// box meets, which leaves each sample's minimum exact, found without CGAL's exact box-triangle
+// test (that test was a third of this measurement's instructions on the frog liver's
+// computational mesh, callgrind). Stops once more than `limit` are found.
+struct BoxOverlapTraversal {
+  using Node = CGAL::AABB_node<CGAL::AABB_traits<Kernel, Primitive>>;
+  std::vector<Iterator>& found;
+  std::size_t limit;
+  bool go_further() const { return found.size() <= limit; }
+  void intersection(const CGAL::Bbox_3& box, const Primitive& primitive) {
+    if (CGAL::do_overlap(box, primitive.datum().bbox())) found.push_back(primitive.id());
+  }
+  bool do_intersect(const CGAL::Bbox_3& box, const Node& node) const { return CGAL::do_overlap(box, node.bbox()); }
+};
+
 constexpr int kTileDivisions = 4;
 constexpr double kTileSpan = 3.0;
 constexpr std::size_t kMostCandidates = 256;
@@ -200,7 +215,8 @@ struct TileMeasure {
     const double grow = (upper + std::sqrt(reach)) * (1.0 + 1e-9) + 1e-12 * (1.0 + std::abs(low[0]) + std::abs(low[1]) + std::abs(low[2]));
     const CGAL::Bbox_3 box(low[0] - grow, low[1] - grow, low[2] - grow, high[0] + grow, high[1] + grow, high[2] + grow);
     found.clear();
-    tree.all_intersected_primitives(box, std::back_inserter(found));
+    BoxOverlapTraversal traversal{found, kMostCandidates};
+    tree.traversal(box, traversal);
     if (found.size() > kMostCandidates) {
       // A box that meets much of the surface (a tile over a fold): each sample by the tree's own
       // search instead.
