@@ -65,6 +65,10 @@ class SectionFlags {
     for (const KeyDescriptor* key : section_keys(section)) {
       if (std::find(skip.begin(), skip.end(), key->name) != skip.end()) continue;
       std::string help(key->help);
+      // On the command line a relative path is taken from the current folder, not a config's.
+      for (std::size_t at; (at = help.find("Relative to the config file")) != std::string::npos;) {
+        help.replace(at, std::string_view("Relative to the config file").size(), "Relative to the current folder");
+      }
       if (!key->unit.empty()) help += " [" + std::string(key->unit) + "]";
       if (!std::holds_alternative<std::monostate>(key->default_value)) help += " (default " + format_value(key->default_value) + ")";
       if (key->type == ValueType::kBool) {
@@ -269,7 +273,23 @@ int info_command(const std::string& path) {
               {"bounding_box_mm", {{box[0].x, box[0].y, box[0].z}, {box[1].x, box[1].y, box[1].z}}},
               {"unreferenced_vertices_dropped", mesh.dropped_vertex_count()}};
     } catch (const Error& error) {
-      errors.push_back(error.what());
+      // A file that reads but whose topology no SurfaceMesh holds (an edge of three triangles,
+      // two triangles crossing an edge the same way): its checks from the triangle list, which
+      // is what `info` is for, instead of the first fault alone.
+      try {
+        const SurfaceTriangles soup = read_surface_triangles(file);
+        const SurfaceCheckReport checks = check_surface(soup.positions, soup.triangles);
+        Vector3 low = soup.positions.front(), high = low;
+        for (const Vector3& p : soup.positions) {
+          low = component_min(low, p);
+          high = component_max(high, p);
+        }
+        info = {{"file", path}, {"kind", "surface"}, {"checks", to_json(checks)},
+                {"bounding_box_mm", {{low.x, low.y, low.z}, {high.x, high.y, high.z}}},
+                {"topology_error", error.what()}};
+      } catch (const Error&) {
+        errors.push_back(error.what());
+      }
     }
   };
   const auto try_volume = [&] {
@@ -334,6 +354,10 @@ int info_command(const std::string& path) {
 // outputs: the handler removes them, then lets the signal end the process as it would have.
 extern "C" void remove_temporaries_and_stop(int signal_number) {
   anatomesh::remove_unfinished_temporaries();
+  // write(2), not a stream: the one way to print that is safe in a signal handler.
+  static constexpr char kMessage[] =
+      "anatomesh: stopped by a signal before the run finished; a case stopped while writing its outputs has no report.json\n";
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
   std::signal(signal_number, SIG_DFL);
   std::raise(signal_number);
 }

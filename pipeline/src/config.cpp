@@ -101,6 +101,21 @@ void apply_map(CaseConfig& config, const YAML::Node& map, std::string_view secti
     }
     const KeyDescriptor* key = find_key(section, name);
     if (!key) throw Error(where + ": " + unknown_key_message(section, name));
+    // A quoted scalar is a string in YAML: '5' for a number, or 'false' for a bool, is a type
+    // error, as the docs say, not a value read through the quotes.
+    const bool wants_text = key->type == ValueType::kString || key->type == ValueType::kPath || key->type == ValueType::kEnum ||
+                            key->type == ValueType::kStringList;
+    if (!wants_text) {
+      const auto quoted = [](const YAML::Node& scalar) { return scalar.IsScalar() && scalar.Tag() == "!"; };
+      bool any_quoted = quoted(value_node);
+      if (value_node.IsSequence()) {
+        for (const YAML::Node& element : value_node) any_quoted = any_quoted || quoted(element);
+      }
+      if (any_quoted) {
+        throw Error(where + ": " + key->qualified_name() + ": expected " + std::string(type_name(key->type)) +
+                    ", got a quoted string (write the value without quotes)");
+      }
+    }
     config.set(*key, parse_scalar_text(*key, scalar_elements(value_node, where, key->qualified_name()), where), true, where);
   }
 }
@@ -173,6 +188,18 @@ nlohmann::json CaseConfig::to_json() const {
 }
 
 std::string CaseConfig::to_yaml() const {
+  // Text that reads back as this configuration: strings double-quoted with JSON's escapes (which
+  // YAML's double-quoted scalars share), so that a name like "a: b" or "#1" stays a string.
+  const auto quoted = [](const std::string& text) { return nlohmann::json(text).dump(); };
+  const auto yaml_value = [&](const Value& v) {
+    if (const auto* text = std::get_if<std::string>(&v)) return quoted(*text);
+    if (const auto* list = std::get_if<std::vector<std::string>>(&v)) {
+      std::string joined = "[";
+      for (std::size_t i = 0; i < list->size(); ++i) joined += (i ? ", " : "") + quoted((*list)[i]);
+      return joined + "]";
+    }
+    return format_value(v);
+  };
   std::ostringstream text;
   for (const SectionDescriptor& section : configuration_sections()) {
     const bool nested = !section.name.empty();
@@ -180,7 +207,9 @@ std::string CaseConfig::to_yaml() const {
     for (const KeyDescriptor* key : section_keys(section.name)) {
       const Value& v = value(key->qualified_name());
       if (std::holds_alternative<std::monostate>(v)) continue;
-      text << (nested ? "  " : "") << key->name << ": " << format_value(v) << "\n";
+      // surface.inside applies only with a threshold, and is refused without one (finalize_case).
+      if (key->qualified_name() == "surface.inside" && !has_value("surface.threshold")) continue;
+      text << (nested ? "  " : "") << key->name << ": " << yaml_value(v) << "\n";
     }
   }
   return text.str();
@@ -202,10 +231,15 @@ constexpr double kRemeshedGeometricMinQuality = 0.5;
 constexpr std::size_t kLongestIdName = 128;
 
 // A file or folder name with no path in it: what a case's name and its outputs must be, so that
-// everything a case writes stays in its own folder.
+// everything a case writes stays in its own folder. Nor control characters (a newline made a
+// folder no shell lists plainly), spaces at either end (a name " " made a folder that looks
+// like none), or more than 255 bytes (the file systems' limit, met only after the meshing).
 bool is_plain_name(const std::string& text) {
-  return !text.empty() && text.find('/') == std::string::npos && text.find('\\') == std::string::npos && text != "." && text != "..";
+  const bool control = std::any_of(text.begin(), text.end(), [](unsigned char c) { return c < ' ' || c == 127; });
+  return !text.empty() && text.size() <= 255 && !control && text.front() != ' ' && text.back() != ' ' &&
+         text.find('/') == std::string::npos && text.find('\\') == std::string::npos && text != "." && text != "..";
 }
+constexpr const char* kPlainNameRule = "no '/' or '\\', not '.' or '..', no control characters, no space at either end, at most 255 bytes";
 
 std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, const std::string& key, const std::string& where) {
   std::map<std::int32_t, std::string> names;
@@ -306,7 +340,9 @@ void finalize_case(CaseConfig& config, const std::string& where) {
     config.set(*find_key("simplify", "min_quality"), kRemeshedGeometricMinQuality, false);
   }
   const std::string& name = config.get_string("name");
-  if (!is_plain_name(name)) throw Error(where + ": name '" + name + "' must be a plain folder name");
+  if (!is_plain_name(name)) {
+    throw Error(config.origin_or("name", where) + ": name '" + name + "' must be a plain folder name (" + kPlainNameRule + ")");
+  }
   // Outputs stay in the case folder: a path out of it let two cases of a batch overwrite each
   // other's files, or a config write anywhere.
   // The format follows the extension: one no writer knows failed only after every stage had run.
@@ -315,7 +351,10 @@ void finalize_case(CaseConfig& config, const std::string& where) {
     const std::vector<std::string> supported =
         std::string_view(key) == "surface_files" ? supported_surface_extensions() : supported_volume_extensions();
     for (const std::string& file : config.get_string_list(qualified)) {
-      if (!is_plain_name(file)) throw Error(where + ": " + qualified + ": '" + file + "' must be a plain file name (written in the case folder)");
+      if (!is_plain_name(file)) {
+        throw Error(config.origin_or(qualified, where) + ": " + qualified + ": '" + file + "' must be a plain file name, written in the case folder (" +
+                    kPlainNameRule + ")");
+      }
       std::string extension = std::filesystem::path(file).extension().string();
       std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
       if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
@@ -327,8 +366,9 @@ void finalize_case(CaseConfig& config, const std::string& where) {
     }
   }
   if (config.has_value("output.openfoam_directory") && !is_plain_name(config.get_string("output.openfoam_directory"))) {
-    throw Error(where + ": output.openfoam_directory: '" + config.get_string("output.openfoam_directory") +
-                "' must be a plain folder name (written in the case folder)");
+    throw Error(config.origin_or("output.openfoam_directory", where) + ": output.openfoam_directory: '" +
+                config.get_string("output.openfoam_directory") + "' must be a plain folder name, written in the case folder (" +
+                kPlainNameRule + ")");
   }
 }
 

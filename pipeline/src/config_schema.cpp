@@ -36,13 +36,13 @@ const std::vector<KeyDescriptor>& table() {
   static const std::vector<KeyDescriptor> keys = {
       // ----- case ----------------------------------------------------------------------
       {"", "name", ValueType::kString, "", std::string("case"), 0, 0, {},
-       "Case name; the outputs go to <output_directory>/<name>/. In a batch each case needs its own name.", ""},
+       "Case name; the outputs go to <output_directory>/<name>/. In a batch each case needs its own name.", "-"},
       {"", "input", ValueType::kPath, "", {}, 0, 0, {},
        "Input file: a label map or grey image (.nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, .vtk, or a DICOM folder) "
        "or a surface mesh (.stl, .obj, .ply, .off, .vtp, .vtk, .mesh), a slice stack (a folder, a file pattern such "
        "as slices/ct%03d.png or slices/*.tif, a NRRD header naming the slice files) or a slice-contour file "
        "(.contours text or .vtp polylines; see docs/architecture.md). Relative to the config file. "
-       "Give either input or phantom.shape.", ""},
+       "Give either input or phantom.shape.", "INPUT"},
       {"", "input_kind", ValueType::kEnum, "", std::string("auto"), 0, 0, {"auto", "image", "surface", "points", "slices", "contours"},
        "How to read input: auto decides by extension (.vtk is tried as an image first; .xyz, .pts, and a .ply or .off "
        "without faces are point clouds, whose 'surface' stage is the reconstruct section; .contours files are slice "
@@ -58,7 +58,7 @@ const std::vector<KeyDescriptor>& table() {
        "computes the geometric metric of the current surface and writes metric.sol with metric.mesh. 'remesh' "
        "turns the current surface (usually the geometric mesh; docs/benchmarks.md measures remeshing the smoothed surface "
        "directly) into a unit mesh for its metric, the computational "
-       "mesh, written as computational.mesh + computational.sol; a volume stage after it takes its sizes from that metric.", ""},
+       "mesh, written as computational.mesh + computational.sol; a volume stage after it takes its sizes from that metric.", "-"},
       // ----- phantom --------------------------------------------------------------------
       {"phantom", "shape", ValueType::kEnum, "", {}, 0, 0, {"sphere", "torus", "bifurcation_aneurysm", "nested_spheres"},
        "Generate a synthetic label map of this analytic shape instead of reading input.", "NAME"},
@@ -239,9 +239,12 @@ const std::vector<KeyDescriptor>& table() {
        "a million triangles and ran on). Raise it when that many are wanted.", ""},
       // ----- volume ---------------------------------------------------------------------------
       {"volume", "quality", ValueType::kReal, "", 1.5, 1.0, 100.0, {},
-       "Bound on the radius-edge ratio of every tetrahedron (TetGen -q).", ""},
-      {"volume", "min_dihedral_deg", ValueType::kReal, "deg", 10.0, 0.0, 30.0, {},
-       "Minimum dihedral angle TetGen's quality refinement aims for (TetGen -q's second value).", ""},
+       "Radius-edge ratio TetGen's refinement enforces (TetGen -q). A target, not a guarantee: the surface is kept, "
+       "so a tetrahedron that rests on coarse surface triangles may stay above it; the report gives the largest "
+       "ratio measured and the run warns when it is over.", ""},
+      {"volume", "min_dihedral_deg", ValueType::kReal, "deg", 10.0, 0.0, 18.0, {},
+       "Minimum dihedral angle TetGen's quality refinement aims for (TetGen -q's second value); larger bounds may "
+       "keep TetGen from finishing. A target, as quality is: the report gives the smallest angle measured.", ""},
       {"volume", "max_volume", ValueType::kReal, "mm^3", 0.0, 0.0, kInfinity, {},
        "Upper bound on each tetrahedron's volume (TetGen -a); 0 means no bound.", ""},
       {"volume", "timeout_seconds", ValueType::kReal, "s", 600.0, 1.0, 86400.0, {},
@@ -315,12 +318,12 @@ const std::vector<KeyDescriptor>& table() {
       // ----- output ---------------------------------------------------------------------------
       {"output", "surface_files", ValueType::kStringList, "", Strings{"surface.vtp"}, 0, 0, {},
        "Surface files written in the case folder (plain file names); the format follows the extension "
-       "(.stl, .obj, .ply, .off, .vtp, .vtk, .mesh).", ""},
+       "(.stl, .obj, .ply, .off, .vtp, .vtk, .mesh).", "-o"},
       {"output", "volume_files", ValueType::kStringList, "", Strings{"volume.vtu", "volume.msh", "volume.mesh"}, 0, 0, {},
-       "Volume files written in the case folder, plain file names (.vtu, .msh = Gmsh 4.1, .mesh = Medit).", ""},
+       "Volume files written in the case folder, plain file names (.vtu, .msh = Gmsh 4.1, .mesh = Medit).", "-o"},
       {"output", "openfoam_directory", ValueType::kString, "", {}, 0, 0, {},
        "Also write the volume as an OpenFOAM case folder of this name in the case folder (constant/polyMesh with "
-       "one patch per face id and a cellZone per region, plus system/controlDict when missing).", ""},
+       "one patch per face id and a cellZone per region, plus system/controlDict when missing).", "openfoam"},
   };
   return keys;
 }
@@ -336,7 +339,7 @@ const std::vector<SectionDescriptor>& sections() {
       {"simplify", "The geometric mesh: the fewest triangles within a two-sided Hausdorff distance of the input."},
       {"metric", "The geometric metric: sizes from curvature within the Hausdorff tolerance, clamped, graded (METHOD.md §3)."},
       {"remesh", "The computational mesh: a unit mesh for the geometric (or given) metric over the G1 support (METHOD.md §5)."},
-      {"volume", "Tetrahedra by TetGen, the surface kept exactly, one region per enclosed subdomain, labelled by the largest label on its boundary (labels that touch inside the object share one region)."},
+      {"volume", "Tetrahedra by TetGen, the surface kept exactly, one region per enclosed subdomain, labelled by the label that covers the most area of its boundary, the smaller label on a tie (labels that touch inside the object share one region)."},
       {"reconstruct", "Surface of a point-cloud input (CGAL): outliers, grid simplification, normals, reconstruction, repair, holes."},
       {"output", "Files written for each case, besides report.json."},
   };
@@ -352,9 +355,14 @@ bool is_list_type(ValueType type) {
 
 std::string format_number(double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::ostringstream text;
-  text << value;
-  return text.str();
+  // The shortest text that reads back as the same double: `validate` prints configs to be used
+  // again, and six digits changed a tolerance of 0.0012345678.
+  // Whole numbers as integers (100000, not the shorter 1e+05).
+  char text[32];
+  const auto end = value == std::trunc(value) && std::abs(value) < 1e15
+                       ? std::to_chars(text, text + sizeof(text), static_cast<long long>(value)).ptr
+                       : std::to_chars(text, text + sizeof(text), value).ptr;
+  return std::string(text, end);
 }
 
 // "[a, b]", or "[a, inf)" when there is no upper bound: numbers must be finite, so `.inf` itself
@@ -400,7 +408,11 @@ std::string KeyDescriptor::qualified_name() const {
 
 namespace {
 // The flag column: a flag written upper case is the subcommand's positional argument.
+// The flag column of the docs: "-" marks a key with no flag (a config's own), a flag written
+// with its dash a short option (-o), an upper-case one a positional argument.
 std::string flag_text(const KeyDescriptor& key) {
+  if (key.flag == "-") return "config only";
+  if (!key.flag.empty() && key.flag.front() == '-') return "`" + std::string(key.flag) + "`";
   const bool positional = !key.flag.empty() && std::all_of(key.flag.begin(), key.flag.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
   return positional ? std::string(key.flag) + " (positional)" : "`" + key.cli_flag() + "`";
 }
@@ -531,7 +543,10 @@ std::string configuration_markdown() {
        << "`cases:`; keys outside `cases` are defaults for every case. Unknown keys, wrong types and\n"
        << "out-of-range values are errors that name the file, line and key, and so is a key given twice\n"
        << "in one map. Such an error in a case's own keys fails that case only: `run` reports it and runs\n"
-       << "the others; in the keys outside `cases`, which every case shares, it fails the config.\n";
+       << "the others; in the keys outside `cases`, which every case shares, it fails the config.\n"
+       << "A bool is true or false (yes/no, on/off and 1/0 are read too, as YAML 1.1 and command lines\n"
+       << "write them); a quoted value (\"5\", 'true') is a string, refused where a number or a bool is asked.\n"
+       << "`validate` prints each case's effective configuration as YAML that reads back the same.\n";
   for (const SectionDescriptor& section : sections()) {
     text << "\n## " << (section.name.empty() ? "Top level" : "`" + std::string(section.name) + "`") << "\n\n"
          << section.help << "\n\n"

@@ -759,11 +759,53 @@ constexpr const char* kMetricSolution = "metric.sol";
 constexpr const char* kComputationalMesh = "computational.mesh";
 constexpr const char* kComputationalSolution = "computational.sol";
 
+// Removes what an earlier run of this case may have left in its folder: the files its report.json
+// lists as outputs (the config may have changed since), every file this config can write, the
+// OpenFOAM case's constant/polyMesh (the folder a write replaces whole; the rest of the case,
+// system/ and the user's own settings, stays), and the report itself. Only plain names in the
+// case folder are touched. Returns what it removed.
+std::vector<std::filesystem::path> remove_earlier_outputs(const CaseConfig& config, const std::filesystem::path& folder) {
+  std::vector<std::string> names = config.get_string_list("output.surface_files");
+  for (const std::string& file : config.get_string_list("output.volume_files")) names.push_back(file);
+  for (const char* file : {kMetricMesh, kMetricSolution, kComputationalMesh, kComputationalSolution}) names.emplace_back(file);
+  try {
+    std::ifstream earlier(folder / "report.json");
+    if (earlier) {
+      const nlohmann::json report = nlohmann::json::parse(earlier);
+      for (const auto& output : report.value("outputs", nlohmann::json::array())) {
+        if (!output.is_string()) continue;
+        const std::filesystem::path path(output.get<std::string>());
+        if (path.parent_path().lexically_normal() == folder.lexically_normal() && path.filename() != "report.json") {
+          names.push_back(path.filename().string());
+        }
+      }
+    }
+  } catch (const std::exception&) {
+    // Not a report this program wrote: the config's names are still removed.
+  }
+  names.emplace_back("report.json");
+  std::vector<std::filesystem::path> removed;
+  for (const std::string& name : names) {
+    const std::filesystem::path stale = folder / name;
+    std::error_code error;
+    if (std::filesystem::is_regular_file(stale, error) && std::filesystem::remove(stale, error)) removed.push_back(stale);
+  }
+  if (config.has_value("output.openfoam_directory")) {
+    const std::filesystem::path poly_mesh = folder / config.get_string("output.openfoam_directory") / "constant" / "polyMesh";
+    std::error_code error;
+    if (std::filesystem::is_directory(poly_mesh, error) && std::filesystem::remove_all(poly_mesh, error) > 0 && !error) {
+      removed.push_back(poly_mesh);
+    }
+  }
+  return removed;
+}
+
 CaseResult run_case(const CaseConfig& config, const Logger& logger) {
   CaseResult result;
   result.name = config.get_string("name");
   result.output_directory = resolve_path(config, config.get_string("output_directory")) / result.name;
   nlohmann::json& report = result.report;
+  std::vector<std::filesystem::path> earlier_outputs;  // removed, from an earlier run of this case
   report["anatomesh_version"] = kVersion;
   report["case"] = result.name;
   report["config"] = config.to_json();
@@ -994,6 +1036,10 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     // ----- write: only when every stage succeeded, each file atomically --------------------
     current_stage = "write";
     std::filesystem::create_directories(result.output_directory);
+    // The earlier run's report and outputs go first. A write stopped half-way (Ctrl-C, a full
+    // disk) then leaves this run's files without a report, never beside an earlier report that
+    // says success for files that are no longer the ones it describes.
+    earlier_outputs = remove_earlier_outputs(config, result.output_directory);
     if (have_surface) {
       for (const std::string& file : config.get_string_list("output.surface_files")) {
         write_surface_warning_of_lost_labels(surface, result.output_directory / file, logger);
@@ -1038,29 +1084,21 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
     result.outputs.clear();
     // Nor a previous run's meshes beside this run's failed report: they would pass for its
     // results (a re-run that failed left volume.vtu of the run before, with a report saying
-    // there are no outputs). Of the OpenFOAM case only its constant/polyMesh goes, the folder a
-    // write replaces whole; the rest of the case (system/, the user's own settings) stays.
-    std::vector<std::string> names = config.get_string_list("output.surface_files");
-    for (const std::string& file : config.get_string_list("output.volume_files")) names.push_back(file);
-    for (const char* file : {kMetricMesh, kMetricSolution, kComputationalMesh, kComputationalSolution}) names.emplace_back(file);
-    nlohmann::json removed = nlohmann::json::array();
-    for (const std::string& name : names) {
-      const std::filesystem::path stale = result.output_directory / name;
-      std::error_code error;
-      if (std::filesystem::is_regular_file(stale, error) && std::filesystem::remove(stale, error)) removed.push_back(stale.string());
-    }
-    if (config.has_value("output.openfoam_directory")) {
-      const std::filesystem::path poly_mesh =
-          result.output_directory / config.get_string("output.openfoam_directory") / "constant" / "polyMesh";
-      std::error_code error;
-      if (std::filesystem::is_directory(poly_mesh, error) && std::filesystem::remove_all(poly_mesh, error) > 0 && !error) {
-        removed.push_back(poly_mesh.string());
-      }
-    }
-    if (!removed.empty()) {
-      report["stale_outputs_removed"] = removed;
-      logger.warning(result.name + ": removed " + std::to_string(removed.size()) + " output(s) of an earlier run, which this failed run did not replace");
-    }
+    // there are no outputs).
+    for (const auto& removed : remove_earlier_outputs(config, result.output_directory)) earlier_outputs.push_back(removed);
+  }
+  // What an earlier run left that this one did not write again, the earlier report aside (a
+  // run that wrote no metric leaves no metric.sol of the run before beside its report).
+  nlohmann::json stale = nlohmann::json::array();
+  for (const auto& removed : earlier_outputs) {
+    if (removed.filename() == "report.json" || std::find(result.outputs.begin(), result.outputs.end(), removed) != result.outputs.end()) continue;
+    // The OpenFOAM folder's polyMesh is rewritten whenever the folder is an output.
+    const bool foam_rewritten = removed.filename() == "polyMesh" && result.success && config.has_value("output.openfoam_directory");
+    if (!foam_rewritten) stale.push_back(removed.string());
+  }
+  if (!stale.empty()) {
+    report["stale_outputs_removed"] = stale;
+    logger.warning(result.name + ": removed " + std::to_string(stale.size()) + " output(s) of an earlier run, which this run did not replace");
   }
   report["success"] = result.success;
   if (!result.success) {

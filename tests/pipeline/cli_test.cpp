@@ -133,6 +133,37 @@ TEST(Cli, InfoTellsAMeditVolumeFromAMeditSurface) {
   EXPECT_EQ(nlohmann::json::parse(result.output)["kind"], "surface") << result.output;
 }
 
+// `info` reported consistently_oriented, duplicate triangles and non-manifold edges, but a file
+// with any of them was refused by the reader before the checks ran (a probe found every one stay
+// true). It now checks the file's triangle list and names the fault.
+TEST(Cli, InfoChecksASurfaceNoMeshCanHold) {
+  TemporaryDirectory folder;
+  // A closed tetrahedron, then with one triangle turned round, then with one triangle twice.
+  const std::string points = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  write_text_file(folder.path() / "good.off", points + "3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  write_text_file(folder.path() / "flipped.off", points + "3 0 1 2\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  std::string doubled = points + "3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n3 1 2 3\n";
+  doubled.replace(doubled.find("4 4 0"), 5, "4 5 0");
+  write_text_file(folder.path() / "doubled.off", doubled);
+  CommandResult result = run_cli("info good.off", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  nlohmann::json info = nlohmann::json::parse(result.output);
+  EXPECT_TRUE(info["checks"]["consistently_oriented"].get<bool>());
+  EXPECT_TRUE(info["checks"]["outward"].get<bool>());
+  EXPECT_FALSE(info.contains("topology_error"));
+  result = run_cli("info flipped.off", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  info = nlohmann::json::parse(result.output);
+  EXPECT_FALSE(info["checks"]["consistently_oriented"].get<bool>()) << result.output;
+  EXPECT_NE(info["topology_error"].get<std::string>().find("inconsistent orientation"), std::string::npos) << result.output;
+  result = run_cli("info doubled.off", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  info = nlohmann::json::parse(result.output);
+  EXPECT_EQ(info["checks"]["duplicate_triangles"].get<int>(), 1) << result.output;
+  EXPECT_GT(info["checks"]["non_manifold_edges"].get<int>(), 0) << result.output;
+  EXPECT_FALSE(info["checks"]["manifold"].get<bool>()) << result.output;
+}
+
 // Names that a format would not read back (a line break ends a Gmsh name, a space an OpenFOAM
 // word), a name given to two ids, and an OpenFOAM folder that cannot be one are refused before
 // TetGen runs, with no output written; `validate` finds the names too.

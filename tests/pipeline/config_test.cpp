@@ -170,6 +170,53 @@ TEST(Config, BatchAppliesTopLevelDefaultsAndChecksNames) {
   EXPECT_NE(error_of("smooth: {mu: 3}\ncases:\n  - {name: a, input: a.nii}\n").find("smooth.mu"), std::string::npos);
 }
 
+// A probe found names that made folders no shell lists plainly (a newline, a lone space), and a
+// 300-character name that failed only when its folder was made, after the meshing.
+TEST(Config, CaseNamesThatMakeNoPlainFolderAreRefusedWithTheirLine) {
+  for (const std::string& name : {std::string("\"a\\nb\""), std::string("\" \""), std::string("\" lead\""), std::string(300, 'x')}) {
+    const std::string error = error_of("input: scan.nii.gz\nname: " + name + "\n");
+    EXPECT_NE(error.find("case.yaml:2"), std::string::npos) << name << ": " << error;
+    EXPECT_NE(error.find("plain folder name"), std::string::npos) << error;
+  }
+  EXPECT_EQ(error_of("input: scan.nii.gz\nname: \"left atrium: case #1\"\n"), "no error");
+  const std::string output = error_of("input: scan.nii.gz\noutput:\n  surface_files: [a/b.stl]\n");
+  EXPECT_NE(output.find("case.yaml:3"), std::string::npos) << output;
+}
+
+// YAML reads a quoted scalar as a string: '5' where a number is asked, or 'false' where a bool is,
+// was read through the quotes, though the docs call a wrong type an error.
+TEST(Config, QuotedNumbersAndBoolsAreStrings) {
+  for (const std::string& text : {std::string("smooth: {iterations: '5'}"), std::string("volume: {preflight: 'false'}"),
+                                  std::string("phantom: {spacing: [1, \"1\", 1]}")}) {
+    const std::string error = error_of("input: scan.nii.gz\n" + text + "\n");
+    EXPECT_NE(error.find("case.yaml:2"), std::string::npos) << text << ": " << error;
+    EXPECT_NE(error.find("quoted string"), std::string::npos) << text << ": " << error;
+  }
+  EXPECT_EQ(error_of("input: scan.nii.gz\nsmooth: {iterations: 5, weighting: 'inverse_distance'}\noutput: {surface_files: ['a.stl']}\n"),
+            "no error");
+}
+
+// `validate` prints the effective configuration to be used again: a name with ': ' or '#' lost
+// its text, the default surface.inside (refused without a threshold) failed it, and six digits cut
+// a tolerance.
+TEST(Config, EffectiveConfigurationReadsBackTheSame) {
+  const Config config = parse("name: 'a: b #1'\ninput: scan.nii.gz\nsimplify: {hausdorff_relative: 0.0012345678}\n");
+  const std::string yaml = config.cases[0].to_yaml();
+  const Config again = parse(yaml);
+  ASSERT_EQ(again.cases.size(), 1u);
+  EXPECT_EQ(again.cases[0].get_string("name"), "a: b #1");
+  EXPECT_EQ(again.cases[0].get_real("simplify.hausdorff_relative"), 0.0012345678);
+  EXPECT_EQ(again.cases[0].to_yaml(), yaml);
+}
+
+// The docs' range of min_dihedral_deg was [0, 30], TetGen's options [0, 18]: 25 passed `validate`
+// and failed the run after its surface stages.
+TEST(Config, MinDihedralAboveWhatTetGenFinishesIsRefused) {
+  const std::string error = error_of("input: scan.nii.gz\nvolume: {min_dihedral_deg: 25}\n");
+  EXPECT_NE(error.find("case.yaml:2"), std::string::npos) << error;
+  EXPECT_NE(error.find("min_dihedral_deg"), std::string::npos) << error;
+}
+
 TEST(Config, MissingFile) {
   EXPECT_THROW(load_config("/nonexistent/config.yaml"), Error);
 }

@@ -130,6 +130,30 @@ TEST(Runner, AFailedRunRemovesTheMeshesOfTheRunBefore) {
   EXPECT_EQ(failed.report["stale_outputs_removed"].size(), 2u);
 }
 
+// A re-run that succeeds with fewer outputs removes the earlier run's other files and says so: a
+// probe found an earlier run's files left beside a new report. The earlier report goes before the
+// first file is written, so that a write stopped half-way (Ctrl-C) leaves no report saying
+// success beside files it does not describe.
+TEST(Runner, ARunRemovesTheEarlierOutputsItDoesNotWriteAgain) {
+  testing::TemporaryDirectory folder;
+  const std::string common = "name: c\noutput_directory: out\nstages: [surface, smooth]\nphantom: {shape: sphere, size: 10, spacing: [1, 1, 1]}\n";
+  ASSERT_TRUE(run_case(parse_config_text(common + "output: {surface_files: [s.vtp, s.stl]}\n", "x.yaml", folder.path()).cases[0],
+                       null_logger()).success);
+  ASSERT_TRUE(std::filesystem::exists(folder / "out/c/s.stl"));
+  testing::write_text_file(folder / "out/c/notes.txt", "the user's own file in the case folder");
+  const CaseResult again =
+      run_case(parse_config_text(common + "output: {surface_files: [s.vtp]}\n", "x.yaml", folder.path()).cases[0], null_logger());
+  ASSERT_TRUE(again.success) << again.error;
+  EXPECT_TRUE(std::filesystem::exists(folder / "out/c/s.vtp"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "out/c/s.stl"));
+  EXPECT_TRUE(std::filesystem::exists(folder / "out/c/notes.txt"));
+  ASSERT_TRUE(again.report.contains("stale_outputs_removed")) << again.report.dump(1);
+  ASSERT_EQ(again.report["stale_outputs_removed"].size(), 1u) << again.report.dump(1);
+  EXPECT_NE(again.report["stale_outputs_removed"][0].get<std::string>().find("s.stl"), std::string::npos);
+  // The report on disk is this run's.
+  EXPECT_EQ(read_json(folder / "out/c/report.json")["outputs"].size(), 1u);
+}
+
 // The OpenFOAM case's polyMesh of an earlier run went the same way only after a probe found it
 // left beside a failed report: the mesh goes, the case's own settings (system/) stay.
 TEST(Runner, AFailedRunRemovesTheOpenFoamMeshOfTheRunBefore) {

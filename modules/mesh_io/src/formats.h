@@ -15,11 +15,7 @@
 namespace anatomesh::mesh_io_detail {
 
 // A triangle soup as it is in a file: 0-based indices, labels empty or one per triangle.
-struct TriangleSoup {
-  std::vector<Vector3> positions;
-  std::vector<TriangleVertices> triangles;
-  std::vector<std::int32_t> labels;
-};
+using TriangleSoup = SurfaceTriangles;
 
 // The live vertices and triangles of `mesh`, renumbered densely; `path` names the file in errors.
 TriangleSoup soup_from_mesh(const SurfaceMesh& mesh, const std::filesystem::path& path);

@@ -61,7 +61,7 @@ bool surface_format_keeps_labels(const std::filesystem::path& path) {
   return extension != ".stl" && extension != ".off";
 }
 
-SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options) {
+SurfaceTriangles read_surface_triangles(const std::filesystem::path& path, const SurfaceReadOptions& options) {
   return naming_the_file_when_memory_runs_out(path.string(), [&] {
     const std::string extension = lower_extension(path);
     TriangleSoup soup;
@@ -82,6 +82,13 @@ SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOpt
     }
     if (soup.triangles.empty()) fail(path, "the file holds no triangles");
     check_triangle_indices(soup, path);
+    return soup;
+  });
+}
+
+SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options) {
+  SurfaceTriangles soup = read_surface_triangles(path, options);
+  return naming_the_file_when_memory_runs_out(path.string(), [&] {
     return SurfaceMesh::from_triangles(std::move(soup.positions), soup.triangles, std::move(soup.labels), path.string());
   });
 }

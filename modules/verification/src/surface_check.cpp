@@ -4,10 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
+#include <span>
+#include <string>
 #include <vector>
 
 #include <tbb/parallel_for.h>
 
+#include "anatomesh/core/error.h"
 #include "anatomesh/verification/winding_number.h"
 
 #include "exact_predicates.h"
@@ -34,24 +38,27 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 
 }  // namespace
 
-SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
+namespace {
+
+// The checks over a triangle list: indices into `positions`, `live.ids` naming the triangles in
+// the examples.
+SurfaceCheckReport check_triangle_list(std::span<const Vector3> positions, const verification_detail::LiveTriangles& live) {
   SurfaceCheckReport report;
-  const auto live = verification_detail::live_triangles(mesh);
   const auto& triangles = live.vertices;
   const std::size_t face_count = triangles.size();
-  const std::uint32_t vertex_slots = mesh.vertex_slot_count();
+  const auto vertex_slots = static_cast<std::uint32_t>(positions.size());
   report.triangle_count = face_count;
   if (face_count == 0) return report;
 
   std::vector<char> referenced(vertex_slots, 0);
-  Vector3 low = mesh.position(VertexId(triangles[0][0])), high = low;
+  Vector3 low = positions[triangles[0][0]], high = low;
   for (const auto& t : triangles) {
     for (std::uint32_t v : t) {
       if (!referenced[v]) {
         referenced[v] = 1;
         ++report.vertex_count;
-        low = component_min(low, mesh.position(VertexId(v)));
-        high = component_max(high, mesh.position(VertexId(v)));
+        low = component_min(low, positions[v]);
+        high = component_max(high, positions[v]);
       }
     }
   }
@@ -62,9 +69,9 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
   std::vector<std::pair<TriangleVertices, std::uint32_t>> sorted_triangles(face_count);
   for (std::size_t f = 0; f < face_count; ++f) {
     const auto& t = triangles[f];
-    const Vector3& p0 = mesh.position(VertexId(t[0]));
-    const Vector3& p1 = mesh.position(VertexId(t[1]));
-    const Vector3& p2 = mesh.position(VertexId(t[2]));
+    const Vector3& p0 = positions[t[0]];
+    const Vector3& p1 = positions[t[1]];
+    const Vector3& p2 = positions[t[2]];
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] || exact::collinear(p0, p1, p2)) {
       if (report.degenerate_triangle_count++ < kExamples) report.degenerate_triangle_examples.push_back(live.ids[f]);
     }
@@ -173,9 +180,9 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
   for (std::size_t f = 0; f < face_count; ++f) {
     const auto& t = triangles[f];
     ++faces[component[f]];
-    const Vector3 p0 = mesh.position(VertexId(t[0])) - centre;
-    const Vector3 p1 = mesh.position(VertexId(t[1])) - centre;
-    const Vector3 p2 = mesh.position(VertexId(t[2])) - centre;
+    const Vector3 p0 = positions[t[0]] - centre;
+    const Vector3 p1 = positions[t[1]] - centre;
+    const Vector3 p2 = positions[t[2]] - centre;
     signed_volume[component[f]] += dot(p0, cross(p1, p2)) / 6.0;
     const double area = norm(cross(p1 - p0, p2 - p0));
     if (area > largest_area[component[f]]) {
@@ -250,17 +257,39 @@ SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
   std::vector<char> cavity_ok(cavity_candidates.size(), 0);
   tbb::parallel_for(std::size_t{0}, cavity_candidates.size(), [&](std::size_t i) {
     const auto& t = triangles[largest_face[cavity_candidates[i]]];
-    const Vector3 p0 = mesh.position(VertexId(t[0])), p1 = mesh.position(VertexId(t[1])), p2 = mesh.position(VertexId(t[2]));
+    const Vector3 p0 = positions[t[0]], p1 = positions[t[1]], p2 = positions[t[2]];
     const Vector3 normal = cross(p1 - p0, p2 - p0);
     const double length = norm(normal);
     if (!(length > 0.0)) return;
     const Vector3 behind = (p0 + p1 + p2) / 3.0 - (1e-3 * std::sqrt(0.5 * length) / length) * normal;
-    cavity_ok[i] = std::lround(winding_number(mesh, behind)) == 1;
+    cavity_ok[i] = std::lround(winding_number(positions, triangles, behind)) == 1;
   });
   for (char ok : cavity_ok) all_outward = all_outward && ok;
   report.cavity_count = cavity_candidates.size();
   report.outward = report.consistently_oriented && any_closed && report.enclosed_volume_mm3 > 0.0 && all_outward;
   return report;
+}
+
+}  // namespace
+
+SurfaceCheckReport check_surface(const SurfaceMesh& mesh) {
+  return check_triangle_list(mesh.positions(), verification_detail::live_triangles(mesh));
+}
+
+SurfaceCheckReport check_surface(std::span<const Vector3> positions, std::span<const TriangleVertices> triangles) {
+  verification_detail::LiveTriangles live;
+  live.ids.resize(triangles.size());
+  std::iota(live.ids.begin(), live.ids.end(), 0u);
+  live.vertices.assign(triangles.begin(), triangles.end());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (const std::uint32_t v : triangles[t]) {
+      if (v >= positions.size()) {
+        throw Error("check_surface: triangle " + std::to_string(t) + " names vertex " + std::to_string(v) + " of " +
+                    std::to_string(positions.size()));
+      }
+    }
+  }
+  return check_triangle_list(positions, live);
 }
 
 std::map<std::int32_t, double> area_per_label(const SurfaceMesh& mesh) {

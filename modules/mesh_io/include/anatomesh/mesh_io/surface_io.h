@@ -38,6 +38,16 @@ struct SurfaceReadOptions {
 // a file without triangles, or topology SurfaceMesh::from_triangles refuses.
 SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOptions& options = {});
 
+// A surface file's triangles as read_surface reads them (indices checked), before
+// SurfaceMesh::from_triangles builds their adjacency: what `info` checks in a file whose topology
+// no SurfaceMesh can hold (crossed orientation, an edge of three triangles).
+struct SurfaceTriangles {
+  std::vector<Vector3> positions;
+  std::vector<TriangleVertices> triangles;
+  std::vector<std::int32_t> labels;
+};
+SurfaceTriangles read_surface_triangles(const std::filesystem::path& path, const SurfaceReadOptions& options = {});
+
 // Writes the live elements of `mesh`, renumbered, atomically (see write_file_atomically):
 //   .stl binary (no labels); .obj with the labels as groups label_N (a label's triangles written
 //   together, one group each); .ply binary little-endian with double x, y, z

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -61,6 +62,10 @@ struct SurfaceCheckReport {
 };
 
 SurfaceCheckReport check_surface(const SurfaceMesh& mesh);
+// The same checks over a triangle list (indices into positions; the examples name triangles by
+// their place in it), for a file no SurfaceMesh can hold: crossed orientation, an edge of three
+// triangles. Throws Error on an index out of range.
+SurfaceCheckReport check_surface(std::span<const Vector3> positions, std::span<const TriangleVertices> triangles);
 
 // Area of the live triangles of each label (mm²), for the promise that a stage keeps every label's
 // (face id's) area.
