@@ -466,7 +466,8 @@ int main(int argc, char** argv) {
   remesh_command->add_option("IN", remesh_input, "Input surface (best: the geometric mesh of `anatomesh simplify`)")->required();
   remesh_command->add_option("-o,--output", remesh_output, "Output Medit .mesh; its metric goes to the .sol of the same name")->required();
   remesh_command->add_option("--metric,--metric-file", remesh_metric,
-                             "Medit .sol of sizes or tensors, one per vertex of IN, intersected with the geometric metric");
+                             "Medit .sol of sizes or tensors, one per vertex of IN that a triangle uses (in IN's order), intersected with the "
+                             "geometric metric");
   remesh_command->add_option("--report", remesh_report, "Also write the stage report as JSON");
   SectionFlags remesh_flags(*remesh_command, "remesh", {"metric_file"});
 
@@ -699,11 +700,17 @@ int main(int argc, char** argv) {
       remesh_flags.apply(config);
       if (remesh_metric) config.set(*find_key("remesh", "metric_file"), std::filesystem::absolute(*remesh_metric).string(), true);
       finalize_case(config, "command line");
+      const std::string solution_output = std::filesystem::path(remesh_output).replace_extension(".sol").string();
+      // OUT.sol beside OUT.mesh: the given metric of the same name would be lost without a word.
+      if (remesh_metric && std::filesystem::absolute(*remesh_metric).lexically_normal() ==
+                               std::filesystem::absolute(solution_output).lexically_normal()) {
+        throw Error("remesh: the metric written beside " + remesh_output + " would be " + solution_output +
+                    ", the --metric file itself; give the output another name");
+      }
       SurfaceMesh mesh = read_surface(remesh_input);
       nlohmann::json report;
       const MetricField field = naming_input(
           remesh_input, [&] { return writing_failure_report(remesh_report, [&] { return run_remesh_stage(mesh, config, report, logger); }); });
-      const std::string solution_output = std::filesystem::path(remesh_output).replace_extension(".sol").string();
       write_surface_warning_of_lost_labels(mesh, remesh_output, logger);
       write_medit_solution(to_solution(field), solution_output);
       write_report_file(remesh_report, report);

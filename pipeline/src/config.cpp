@@ -375,14 +375,16 @@ void finalize_case(CaseConfig& config, const std::string& where) {
 namespace {
 
 // yaml-cpp keeps one of two equal keys of a map without a word: a config that gives `input` twice
-// meshed the second file. Every map, at any depth, is checked.
-void reject_repeated_keys(const YAML::Node& node, const std::filesystem::path& source) {
+// meshed the second file. Every map, at any depth, is checked; at the top, the cases are left to
+// their own check (a key twice in one case fails that case, as any other error in its keys).
+void reject_repeated_keys(const YAML::Node& node, const std::filesystem::path& source, bool top = false) {
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& entry : node) {
       if (entry.first.IsScalar() && !seen.insert(entry.first.Scalar()).second) {
         throw Error(location(source, entry.first) + ": key '" + entry.first.Scalar() + "' appears twice in the same map");
       }
+      if (top && entry.first.IsScalar() && entry.first.Scalar() == "cases") continue;
       reject_repeated_keys(entry.second, source);
     }
   } else if (node.IsSequence()) {
@@ -402,7 +404,7 @@ Config parse_config_text(const std::string& text, const std::filesystem::path& s
   }
   if (root.IsNull()) throw Error(source_name.string() + ": the config is empty");
   if (!root.IsMap()) throw Error(location(source_name, root) + ": the config must be a map of keys");
-  reject_repeated_keys(root, source_name);
+  reject_repeated_keys(root, source_name, true);
 
   Config config;
   config.source = source_name;
@@ -431,6 +433,7 @@ Config parse_config_text(const std::string& text, const std::filesystem::path& s
     const std::string default_name = std::string("case_") + std::to_string(index + 1);
     if (!node["name"]) one.set(*find_key("", "name"), default_name, false);
     try {
+      reject_repeated_keys(node, source_name);
       apply_map(one, node, "", source_name);
       finalize_case(one, where);
     } catch (const std::exception& error) {

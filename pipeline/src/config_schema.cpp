@@ -183,7 +183,8 @@ const std::vector<KeyDescriptor>& table() {
       {"metric", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
        kHSizeHelp, ""},
       {"metric", "size_file", ValueType::kPath, "", {}, 0, 0, {},
-       "Medit .sol of user sizes (type 1) or metric tensors (type 3), one per surface vertex in the surface's order, "
+       "Medit .sol of user sizes (type 1) or metric tensors (type 3), one per surface vertex in the surface's order "
+       "(the vertices its triangles use: a vertex of the file that no triangle uses has none), "
        "intersected with the geometric metric; sizes below h_min are raised to it (as MMG truncates a given metric). "
        "Relative to the config file.", ""},
       {"metric", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
@@ -211,14 +212,18 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
        kHSizeHelp, ""},
       {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
-       "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input, intersected "
+       "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input (the vertices "
+       "its triangles use, in their order), intersected "
        "with the geometric metric (MMG's -sol); sizes below h_min are raised to it. Relative to the config file.", ""},
       {"remesh", "line_tolerance", ValueType::kReal, "", 0.25, 0.01, 1.0, {},
        "Tolerance of the feature lines (ridges, open boundaries, label interfaces and cap rims) as a fraction of "
        "epsilon: each line vertex's size also comes from the line's own curvature at this tighter tolerance, so that "
        "small labels and caps keep their areas (a cap of radius r loses about (4/3) s / r of its area to a chord sagitta s).", ""},
       {"remesh", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
-       "Gradation beta (MMG's hgrad): sizes grow by at most a factor beta per unit length in the metric.", ""},
+       "Gradation beta (MMG's hgrad): sizes grow by at most a factor beta per unit length in the metric, along the "
+       "edges of the mesh the metric is computed on (the remesh stage's input). The computational mesh's metric "
+       "(OUT.sol) is that field at its own vertices, where it can grow faster over the shorter edges: the report "
+       "measures its gradation (max, mean).", ""},
       {"remesh", "anisotropic", ValueType::kBool, "", false, 0, 0, {},
        "Remesh in the anisotropic metric (sizes along both principal directions) instead of the isotropic one.", ""},
       {"remesh", "corner_proximity", ValueType::kBool, "", true, 0, 0, {},

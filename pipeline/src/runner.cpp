@@ -367,9 +367,28 @@ void require_no_crossing(const SurfaceMesh& input, const std::string& stage) {
               "); repair it first (separate the touching parts)");
 }
 
+// Inputs a surface stage meshes as they are, where the user hears why the result looks as it
+// does: a probe gave two spheres that share one vertex (kept, and non-manifold in the output) and
+// a triangle soup with no vertex shared (every size went to h_min, and remesh then blamed a
+// crossing).
+void warn_of_unusual_input(const SurfaceCheckReport& checks, const std::string& stage, const Logger& logger) {
+  if (checks.non_manifold_vertex_count > 0) {
+    logger.warning(stage + ": the input has " + std::to_string(checks.non_manifold_vertex_count) +
+                   " non-manifold vertex(es), where several fans of triangles meet at one point; they stay where they are and "
+                   "the output is non-manifold there too");
+  }
+  if (checks.edge_count > 0 && 2 * checks.boundary_edge_count > checks.edge_count) {
+    logger.warning(stage + ": " + std::to_string(checks.boundary_edge_count) + " of the input's " + std::to_string(checks.edge_count) +
+                   " edges are boundary edges, in " + std::to_string(checks.component_count) +
+                   " components: a triangle soup whose coincident vertices are not shared? Weld them first (STL files are "
+                   "welded when read)");
+  }
+}
+
 }  // namespace
 
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger) {
+  warn_of_unusual_input(check_surface(surface), "simplify", logger);
   require_no_crossing(surface, "simplify");
   const SurfaceMesh input = surface;
   const SurfaceCheckReport input_checks = check_surface(input);
@@ -428,10 +447,20 @@ void read_metric_sizes(const CaseConfig& config, const std::string& section, Met
 
 // The user metric named by `key` (a .sol, relative to the config), one value per vertex slot of the
 // surface it is for; empty when the key is not given.
-std::vector<SymmetricMatrix3> read_user_metric(const CaseConfig& config, const std::string& key, std::size_t vertex_count) {
+std::vector<SymmetricMatrix3> read_user_metric(const CaseConfig& config, const std::string& key, const SurfaceMesh& surface) {
   if (!config.has_value(key)) return {};
   const std::filesystem::path file = resolve_path(config, config.get_string(key));
-  return user_metric_from_solution(read_medit_solution(file), vertex_count, file.string() + " (" + key + ")");
+  const VertexSolution solution = read_medit_solution(file);
+  const std::size_t vertex_count = surface.vertex_slot_count(), dropped = surface.dropped_vertex_count();
+  if (dropped > 0 && solution.size() == vertex_count + dropped) {
+    // A field written for the file's own vertex list, unreferenced vertices and all: which value
+    // belongs to which used vertex is not known once they are dropped (a probe's bunny: 35,947
+    // listed, 34,834 used), so it is refused with what to give instead.
+    throw Error(file.string() + " (" + key + "): has " + std::to_string(solution.size()) + " values, one per vertex of the input file, but " +
+                std::to_string(dropped) + " of those vertices are used by no triangle and were dropped: give one value per used vertex, "
+                "in the file's order (" + std::to_string(vertex_count) + " values)");
+  }
+  return user_metric_from_solution(solution, vertex_count, file.string() + " (" + key + ")");
 }
 
 }  // namespace
@@ -452,8 +481,9 @@ MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig&
                                    const Logger& logger) {
   MetricStageResult result{surface, {}};
   result.surface.compact();
+  warn_of_unusual_input(check_surface(result.surface), "metric", logger);
   MetricOptions options = metric_options(config);
-  options.user_metric = read_user_metric(config, "metric.size_file", result.surface.vertex_slot_count());
+  options.user_metric = read_user_metric(config, "metric.size_file", result.surface);
   MetricReport report;
   result.field = compute_metric(result.surface, options, &report, logger);
   stage_json["metric"] = {{"vertices", report.vertex_count},
@@ -509,6 +539,7 @@ nlohmann::json to_json(const UnitMeshReport& r) {
 }  // namespace
 
 MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
+  warn_of_unusual_input(check_surface(surface), "remesh", logger);
   require_no_crossing(surface, "remesh");
   surface.compact();
   const SurfaceMesh input = surface;
@@ -526,7 +557,7 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   metric.hausdorff = 0.5 * epsilon;
   read_metric_sizes(config, "remesh", metric);
   metric.line_hausdorff = config.get_real("remesh.line_tolerance") * epsilon;
-  metric.user_metric = read_user_metric(config, "remesh.metric_file", surface.vertex_slot_count());
+  metric.user_metric = read_user_metric(config, "remesh.metric_file", surface);
 
   // One attempt on `surface`: metric, remesher, and the promises measured apart from the
   // remesher; what it broke goes to broken_areas (label areas) and broken (the rest).
@@ -811,9 +842,26 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
   report["config"] = config.to_json();
   report["stages"] = nlohmann::json::array();
   if (!config.invalid.empty()) {
-    // Its keys were refused when the config was read: nothing to run, nothing written.
+    // Its keys were refused when the config was read: nothing to run. Its folder gets the report
+    // that says so (a probe found only a console line), and loses an earlier run's outputs, which
+    // the report would otherwise stand beside.
     result.success = false;
     result.error = config.invalid;
+    report["success"] = false;
+    report["error"] = result.error;
+    report["failed_stage"] = "config";
+    report["outputs"] = nlohmann::json::array();
+    try {
+      std::filesystem::create_directories(result.output_directory);
+      nlohmann::json stale = nlohmann::json::array();
+      for (const auto& removed : remove_earlier_outputs(config, result.output_directory)) {
+        if (removed.filename() != "report.json") stale.push_back(removed.string());
+      }
+      if (!stale.empty()) report["stale_outputs_removed"] = stale;
+      write_json_atomically(report, result.output_directory / "report.json");
+    } catch (const std::exception& error) {
+      result.error += std::string("; could not write report.json: ") + error.what();
+    }
     return result;
   }
   const Stopwatch total;

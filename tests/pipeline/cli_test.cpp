@@ -164,6 +164,65 @@ TEST(Cli, InfoChecksASurfaceNoMeshCanHold) {
   EXPECT_FALSE(info["checks"]["manifold"].get<bool>()) << result.output;
 }
 
+// A probe gave the surface stages a triangle soup (no vertex shared: every size went to h_min,
+// with no word) and two closed surfaces sharing one vertex (kept, non-manifold in the output, no
+// word): both are meshed as they are, and the user is told.
+TEST(Cli, SurfaceStagesWarnOfASoupAndOfANonManifoldVertex) {
+  TemporaryDirectory folder;
+  // An octahedron, each of its 8 triangles with its own three vertices.
+  const double corners[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const int faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  std::string soup = "OFF\n24 8 0\n", shared = "OFF\n11 16 0\n";
+  for (const auto& face : faces) {
+    for (const int corner : face) soup += std::to_string(corners[corner][0]) + " " + std::to_string(corners[corner][1]) + " " + std::to_string(corners[corner][2]) + "\n";
+  }
+  for (int f = 0; f < 8; ++f) soup += "3 " + std::to_string(3 * f) + " " + std::to_string(3 * f + 1) + " " + std::to_string(3 * f + 2) + "\n";
+  write_text_file(folder.path() / "soup.off", soup);
+  // Two octahedra touching at one vertex: the first's (1, 0, 0) is the second's (-1, 0, 0).
+  for (int copy = 0; copy < 2; ++copy) {
+    for (int corner = 0; corner < 6; ++corner) {
+      if (copy == 1 && corner == 1) continue;
+      shared += std::to_string(corners[corner][0] + 2.0 * copy) + " " + std::to_string(corners[corner][1]) + " " + std::to_string(corners[corner][2]) + "\n";
+    }
+  }
+  const auto index = [](int copy, int corner) { return copy == 0 ? corner : (corner == 1 ? 0 : 6 + (corner == 0 ? 0 : corner - 1)); };
+  for (int copy = 0; copy < 2; ++copy) {
+    for (const auto& face : faces) shared += "3 " + std::to_string(index(copy, face[0])) + " " + std::to_string(index(copy, face[1])) + " " + std::to_string(index(copy, face[2])) + "\n";
+  }
+  write_text_file(folder.path() / "touching.off", shared);
+  CommandResult result = run_cli("metric soup.off -o soup.sol", folder.path());
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("24 of the input's 24 edges are boundary edges, in 8 components"), std::string::npos) << result.output;
+  result = run_cli("metric touching.off -o touching.sol", folder.path());
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("1 non-manifold vertex"), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("triangle soup"), std::string::npos) << result.output;
+}
+
+// A user metric for the input file's own vertex list, unreferenced vertices and all, was refused
+// with a count that named neither; and `remesh --metric X.sol -o X.mesh` wrote its OUT.sol over
+// the given metric.
+TEST(Cli, UserMetricsNameDroppedVerticesAndAreNotOverwritten) {
+  TemporaryDirectory folder;
+  // An octahedron, and a seventh vertex that no triangle uses.
+  write_text_file(folder.path() / "octahedron.off",
+                  "OFF\n7 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n5 5 5\n"
+                  "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n");
+  std::string sizes = "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n7\n1 1\n";
+  for (int v = 0; v < 7; ++v) sizes += "0.5\n";
+  write_text_file(folder.path() / "seven.sol", sizes + "End\n");
+  CommandResult result = run_cli("metric octahedron.off -o out.sol --size-file seven.sol", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("1 of those vertices are used by no triangle"), std::string::npos) << result.output;
+  ASSERT_EQ(run_cli("metric octahedron.off -o given.sol", folder.path()).exit_code, 0);
+  const std::string given = read_text_file(folder.path() / "given.sol");
+  result = run_cli("remesh octahedron.off --metric given.sol -o given.mesh", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("the --metric file itself"), std::string::npos) << result.output;
+  EXPECT_EQ(read_text_file(folder.path() / "given.sol"), given);
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "given.mesh"));
+}
+
 // Names that a format would not read back (a line break ends a Gmsh name, a space an OpenFOAM
 // word), a name given to two ids, and an OpenFOAM folder that cannot be one are refused before
 // TetGen runs, with no output written; `validate` finds the names too.
@@ -403,7 +462,11 @@ TEST(Cli, ValidateAndRunConfigs) {
   EXPECT_NE(result.output.find("1 of 2 case(s) succeeded"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("volume.quality"), std::string::npos) << result.output;
   EXPECT_TRUE(std::filesystem::exists(folder / "out_one_bad/ball/surface.vtp"));
-  EXPECT_FALSE(std::filesystem::exists(folder / "out_one_bad/bad"));
+  // The invalid case's folder holds its report, saying why, and no mesh.
+  const nlohmann::json bad = nlohmann::json::parse(read_text_file(folder / "out_one_bad/bad/report.json"));
+  EXPECT_FALSE(bad["success"].get<bool>());
+  EXPECT_NE(bad["error"].get<std::string>().find("volume.quality"), std::string::npos) << bad.dump(1);
+  EXPECT_FALSE(std::filesystem::exists(folder / "out_one_bad/bad/surface.vtp"));
 }
 
 }  // namespace

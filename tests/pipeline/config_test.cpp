@@ -82,7 +82,8 @@ TEST(Config, OutputFormatsAndGradationAreCheckedWhenRead) {
 TEST(Config, ARepeatedKeyIsAnErrorWithItsLine) {
   testing::expect_error([] { parse("input: a.stl\ninput: b.stl\n"); }, {"case.yaml:2", "'input' appears twice"});
   testing::expect_error([] { parse("input: a.stl\nsmooth:\n  iterations: 5\n  iterations: 6\n"); }, {"case.yaml:4", "'iterations'"});
-  testing::expect_error([] { parse("cases:\n  - {name: a, input: a.stl, name: b}\n"); }, {"'name' appears twice"});
+  // In a case, the case is invalid (the batch runs the others).
+  EXPECT_NE(parse("cases:\n  - {name: a, input: a.stl, name: b}\n").cases[0].invalid.find("'name' appears twice"), std::string::npos);
 }
 
 TEST(Config, SectionsAndListsParse) {
@@ -168,6 +169,12 @@ TEST(Config, BatchAppliesTopLevelDefaultsAndChecksNames) {
   EXPECT_NE(with_invalid.cases[1].invalid.find("case.yaml:3"), std::string::npos) << with_invalid.cases[1].invalid;
   EXPECT_NE(with_invalid.cases[1].invalid.find("smooth.mu"), std::string::npos) << with_invalid.cases[1].invalid;
   EXPECT_NE(error_of("smooth: {mu: 3}\ncases:\n  - {name: a, input: a.nii}\n").find("smooth.mu"), std::string::npos);
+  // A key given twice in one case fails that case alone (it failed the whole batch).
+  const Config repeated = parse("cases:\n  - {name: a, input: a.nii}\n  - name: b\n    input: b.nii\n    input: c.nii\n");
+  ASSERT_EQ(repeated.cases.size(), 2u);
+  EXPECT_EQ(repeated.cases[0].invalid, "");
+  EXPECT_NE(repeated.cases[1].invalid.find("case.yaml:5: key 'input' appears twice"), std::string::npos) << repeated.cases[1].invalid;
+  EXPECT_NE(error_of("input: a.nii\ninput: b.nii\n").find("appears twice"), std::string::npos);
 }
 
 // A probe found names that made folders no shell lists plainly (a newline, a lone space), and a
