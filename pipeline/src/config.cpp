@@ -297,6 +297,18 @@ void finalize_case(CaseConfig& config, const std::string& where) {
   }
   const auto stages = config.get_string_list("stages");
   if (stages.empty()) throw Error(config.origin_or("stages", where) + ": stages must list at least one stage");
+  // 'surface' extracts from an image: given for a file that can only be a surface mesh, the run
+  // failed after reading it; `validate` passed it. (.ply and .off may be point clouds, whose
+  // surface stage reconstructs; .vtk may be an image: the run decides those from the content.)
+  if (has_input && config.is_set("stages") && std::find(stages.begin(), stages.end(), "surface") != stages.end() &&
+      (config.get_string("input_kind") == "auto" || config.get_string("input_kind") == "surface")) {
+    std::string extension = std::filesystem::path(config.get_string("input")).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension == ".stl" || extension == ".obj" || extension == ".vtp" || extension == ".mesh" || config.get_string("input_kind") == "surface") {
+      throw Error(config.origin_or("stages", where) + ": stages: 'surface' extracts a surface from an image, but input '" +
+                  config.get_string("input") + "' is a surface mesh; leave 'surface' out of stages");
+    }
+  }
   // Sections with a tolerance: never both keys; with size bounds: h_min at most h_max.
   for (const std::string section : {"simplify", "metric", "remesh"}) {
     if (config.is_set(section + ".hausdorff") && config.is_set(section + ".hausdorff_relative")) {

@@ -224,6 +224,17 @@ TEST(Config, MinDihedralAboveWhatTetGenFinishesIsRefused) {
   EXPECT_NE(error.find("min_dihedral_deg"), std::string::npos) << error;
 }
 
+// `validate` passed a surface stage for a surface-mesh input, which the run refused after reading
+// the file; a .ply may be a point cloud (reconstructed by that stage), so it is left to the run.
+TEST(Config, ASurfaceStageForASurfaceMeshInputIsRefused) {
+  const std::string error = error_of("input: femur.stl\nstages: [surface, smooth]\n");
+  EXPECT_NE(error.find("case.yaml:2"), std::string::npos) << error;
+  EXPECT_NE(error.find("is a surface mesh"), std::string::npos) << error;
+  EXPECT_EQ(error_of("input: femur.stl\nstages: [smooth]\n"), "no error");
+  EXPECT_EQ(error_of("input: scan.ply\nstages: [surface, smooth]\n"), "no error");
+  EXPECT_EQ(error_of("input: femur.stl\n"), "no error");
+}
+
 TEST(Config, MissingFile) {
   EXPECT_THROW(load_config("/nonexistent/config.yaml"), Error);
 }
