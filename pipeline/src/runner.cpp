@@ -377,6 +377,10 @@ void warn_of_unusual_input(const SurfaceCheckReport& checks, const std::string& 
                    " non-manifold vertex(es), where several fans of triangles meet at one point; they stay where they are and "
                    "the output is non-manifold there too");
   }
+  if (checks.closed && checks.consistently_oriented && !checks.outward) {
+    logger.warning(stage + ": the input's triangles face inward (its enclosed volume is " + std::to_string(checks.enclosed_volume_mm3) +
+                   " mm³); the output keeps that orientation, which the volume stage and solvers read as inside out");
+  }
   if (checks.edge_count > 0 && 2 * checks.boundary_edge_count > checks.edge_count) {
     logger.warning(stage + ": " + std::to_string(checks.boundary_edge_count) + " of the input's " + std::to_string(checks.edge_count) +
                    " edges are boundary edges, in " + std::to_string(checks.component_count) +
@@ -679,6 +683,9 @@ std::vector<double> sizes_from_metric(const VertexSolution& solution, const std:
     throw Error(source + " has " + std::to_string(solution.size()) + " values for a surface of " +
                 std::to_string(metric_vertex_count) + " vertices");
   }
+  // Tensors as the metric and remesh stages read them: one that is not positive definite is
+  // refused there, and was taken here by its smallest eigenvalue's size.
+  if (solution.kind != VertexSolution::Kind::kScalar) user_metric_from_solution(solution, metric_vertex_count, source);
   std::vector<double> sizes = mean_incident_edge_lengths(surface);
   for (std::size_t v = 0; v < metric_vertex_count; ++v) {
     const double size = solution.kind == VertexSolution::Kind::kScalar

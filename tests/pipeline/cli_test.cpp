@@ -197,6 +197,13 @@ TEST(Cli, SurfaceStagesWarnOfASoupAndOfANonManifoldVertex) {
   EXPECT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("1 non-manifold vertex"), std::string::npos) << result.output;
   EXPECT_EQ(result.output.find("triangle soup"), std::string::npos) << result.output;
+  // The octahedron turned inside out.
+  std::string inward = "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n";
+  for (const auto& face : faces) inward += "3 " + std::to_string(face[0]) + " " + std::to_string(face[2]) + " " + std::to_string(face[1]) + "\n";
+  write_text_file(folder.path() / "inward.off", inward);
+  result = run_cli("metric inward.off -o inward.sol", folder.path());
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("face inward"), std::string::npos) << result.output;
 }
 
 // A user metric for the input file's own vertex list, unreferenced vertices and all, was refused
@@ -221,6 +228,17 @@ TEST(Cli, UserMetricsNameDroppedVerticesAndAreNotOverwritten) {
   EXPECT_NE(result.output.find("the --metric file itself"), std::string::npos) << result.output;
   EXPECT_EQ(read_text_file(folder.path() / "given.sol"), given);
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "given.mesh"));
+  // Tensors that are not positive definite, refused by metric and remesh, were taken by the volume
+  // stage by their smallest eigenvalue's size.
+  write_text_file(folder.path() / "six.off", "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n"
+                                             "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n");
+  std::string indefinite = "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n6\n1 3\n";
+  for (int v = 0; v < 6; ++v) indefinite += "1 0 -1 0 0 -1\n";
+  write_text_file(folder.path() / "indefinite.sol", indefinite + "End\n");
+  result = run_cli("volume six.off -o six.vtu --surface-metric indefinite.sol", folder.path());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_NE(result.output.find("not positive definite"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "six.vtu"));
 }
 
 // Names that a format would not read back (a line break ends a Gmsh name, a space an OpenFOAM

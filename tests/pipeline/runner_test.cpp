@@ -195,8 +195,10 @@ TEST(Runner, UnwritableOutputsFailTheCaseBeforeItsStages) {
 
 TEST(Runner, SurfaceStageOnAMeshInputFailsClearly) {
   testing::TemporaryDirectory folder;
-  write_surface(testing::make_icosphere(2, 5.0), folder / "ball.stl");
-  const Config config = parse_config_text("input: ball.stl\nstages: [surface, smooth]\n", "x.yaml", folder.path());
+  // An .off (or .ply) may be a point cloud, so only the run can tell (a .stl is refused when the
+  // config is read: Config.ASurfaceStageForASurfaceMeshInputIsRefused).
+  write_surface(testing::make_icosphere(2, 5.0), folder / "ball.off");
+  const Config config = parse_config_text("input: ball.off\nstages: [surface, smooth]\n", "x.yaml", folder.path());
   const CaseResult result = run_case(config.cases[0], null_logger());
   EXPECT_FALSE(result.success);
   EXPECT_NE(result.error.find("needs an image"), std::string::npos) << result.error;

@@ -1783,7 +1783,7 @@ MetricField remesh(SurfaceMesh& mesh, const MetricField& metric, const RemeshOpt
   if (report.estimated_triangle_count > options.max_triangles) {
     throw Error("remesh: the metric asks for about " + std::to_string(report.estimated_triangle_count) +
                 " triangles, more than max_triangles (" + std::to_string(options.max_triangles) +
-                "); raise h_min or the Hausdorff tolerance, or max_triangles if that many are wanted");
+                "); raise the sizes that bound it (h_min, h_max, h_size) or the Hausdorff tolerance, or max_triangles if that many are wanted");
   }
   report.input_vertex_count = mesh.vertex_count();
   report.input_triangle_count = mesh.triangle_count();
