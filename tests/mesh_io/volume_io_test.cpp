@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <set>
@@ -115,6 +117,97 @@ TEST(GmshIo, ReadsForeignFileWithSparseTagsOtherElementsAndEntityFallback) {
   EXPECT_EQ(mesh.boundary_triangles[0], (std::array<std::uint32_t, 3>{0, 2, 1}));
   EXPECT_EQ(mesh.boundary_labels[0], 3);
   EXPECT_EQ(mesh.points[3], (Vector3{0, 0, 1}));
+}
+
+// Binary MSH 4.1, meshio's and `gmsh -bin`'s default, was refused ("save as ASCII"). A file made
+// byte by byte from the format's reference, in both byte orders: a line element to skip, a
+// triangle and a tetrahedron with physical tags, sparse node tags, and a text $PhysicalNames.
+std::string binary_msh(bool other_byte_order) {
+  std::string out = "$MeshFormat\n4.1 1 8\n";
+  const auto put = [&](auto value) {
+    unsigned char raw[sizeof(value)];
+    std::memcpy(raw, &value, sizeof(value));
+    if (other_byte_order) std::reverse(raw, raw + sizeof(value));
+    out.append(reinterpret_cast<const char*>(raw), sizeof(value));
+  };
+  put(std::int32_t{1});
+  out += "\n$EndMeshFormat\n$PhysicalNames\n1\n3 7 \"blood\"\n$EndPhysicalNames\n$Entities\n";
+  for (const std::uint64_t count : {0, 0, 1, 1}) put(count);
+  put(std::int32_t{1});  // surface 1: its box, physical tag 5, no bounding curve
+  for (int i = 0; i < 6; ++i) put(0.0);
+  put(std::uint64_t{1});
+  put(std::int32_t{5});
+  put(std::uint64_t{0});
+  put(std::int32_t{1});  // volume 1: its box, physical tag 7, bounded by surface 1
+  for (int i = 0; i < 6; ++i) put(0.0);
+  put(std::uint64_t{1});
+  put(std::int32_t{7});
+  put(std::uint64_t{1});
+  put(std::int32_t{1});
+  out += "\n$EndEntities\n$Nodes\n";
+  for (const std::uint64_t value : {1, 4, 10, 13}) put(value);
+  put(std::int32_t{3});
+  put(std::int32_t{1});
+  put(std::int32_t{0});
+  put(std::uint64_t{4});
+  for (const std::uint64_t tag : {10, 11, 12, 13}) put(tag);
+  for (const double coordinate : {0.0, 0.0, 0.0, 1.5, 0.0, 0.0, 0.0, 1.5, 0.0, 0.0, 0.0, 1.5}) put(coordinate);
+  out += "\n$EndNodes\n$Elements\n";
+  for (const std::uint64_t value : {3, 3, 1, 3}) put(value);
+  const auto block = [&](std::int32_t dimension, std::int32_t entity, std::int32_t type, std::uint64_t tag, std::vector<std::uint64_t> nodes) {
+    put(dimension);
+    put(entity);
+    put(type);
+    put(std::uint64_t{1});
+    put(tag);
+    for (const std::uint64_t node : nodes) put(node);
+  };
+  block(1, 9, 1, 1, {10, 11});  // a line, skipped
+  block(2, 1, 2, 2, {10, 12, 11});
+  block(3, 1, 4, 3, {10, 11, 12, 13});
+  out += "\n$EndElements\n";
+  return out;
+}
+
+TEST(GmshIo, ReadsBinaryMsh41InEitherByteOrder) {
+  TemporaryDirectory folder;
+  for (const bool other_byte_order : {false, true}) {
+    write_text_file(folder / "binary.msh", binary_msh(other_byte_order));
+    const TetMesh read = read_volume(folder / "binary.msh");
+    ASSERT_EQ(read.points.size(), 4u) << other_byte_order;
+    EXPECT_EQ(read.points[1], (Vector3{1.5, 0.0, 0.0}));
+    EXPECT_EQ(read.points[3], (Vector3{0.0, 0.0, 1.5}));
+    ASSERT_EQ(read.tetrahedra.size(), 1u);
+    EXPECT_EQ(read.tetrahedra[0], (std::array<std::uint32_t, 4>{0, 1, 2, 3}));
+    EXPECT_EQ(read.region_labels[0], 7);
+    ASSERT_EQ(read.boundary_triangles.size(), 1u);
+    EXPECT_EQ(read.boundary_triangles[0], (std::array<std::uint32_t, 3>{0, 2, 1}));
+    EXPECT_EQ(read.boundary_labels[0], 5);
+  }
+  // Cut inside the nodes: an error naming the file.
+  std::string cut = binary_msh(false);
+  cut.resize(cut.find("$Nodes") + 60);
+  write_text_file(folder / "cut.msh", cut);
+  const std::string message = error_message([&] { read_volume(folder / "cut.msh"); });
+  EXPECT_NE(message.find("cut.msh"), std::string::npos) << message;
+  EXPECT_NE(message.find("binary MSH"), std::string::npos) << message;  // a count past the end, or the data cut
+}
+
+// The same mesh through Gmsh's own binary writer.
+TEST(GmshIo, ReadsWhatGmshWritesAsBinary) {
+  if (!std::filesystem::exists("/usr/bin/gmsh")) GTEST_SKIP() << "gmsh is absent (Debian package gmsh)";
+  TemporaryDirectory folder;
+  const TetMesh original = make_two_region_bar();
+  write_volume(original, folder / "ascii.msh");
+  const std::string command = "/usr/bin/gmsh '" + (folder / "ascii.msh").string() + "' -save -bin -format msh41 -o '" +
+                              (folder / "binary.msh").string() + "' > '" + (folder / "gmsh.log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << testing::read_text_file(folder / "gmsh.log");
+  ASSERT_NE(testing::read_text_file(folder / "binary.msh").find("4.1 1 8"), std::string::npos);
+  const TetMesh read = read_volume(folder / "binary.msh");
+  ASSERT_EQ(read.points.size(), original.points.size());
+  for (std::size_t v = 0; v < original.points.size(); ++v) EXPECT_EQ(read.points[v], original.points[v]) << v;
+  EXPECT_EQ(labelled(read.tetrahedra, read.region_labels), labelled(original.tetrahedra, original.region_labels));
+  EXPECT_EQ(labelled(read.boundary_triangles, read.boundary_labels), labelled(original.boundary_triangles, original.boundary_labels));
 }
 
 TEST(GmshIo, RejectsOtherVersionsAndUnknownNodes) {

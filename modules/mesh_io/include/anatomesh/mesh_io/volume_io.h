@@ -40,8 +40,9 @@ void write_volume(const TetMesh& mesh, const std::filesystem::path& path,
 //   .vtu  VTK_TETRA cells with "region" (else "CellEntityIds", else 0) and VTK_TRIANGLE cells
 //         as boundary triangles with "face_id" (else "CellEntityIds", else 0); other cells ignored.
 //   .mesh Medit ASCII Vertices, Triangles (boundary, ref = face id), Tetrahedra (ref = region).
-//   .msh  Gmsh MSH 4.1 ASCII: type 4 tetrahedra and type 2 triangles; the label is the first
-//         physical tag of the element's entity, else the entity tag; other elements ignored.
+//   .msh  Gmsh MSH 4.1, ASCII or binary (either byte order): type 4 tetrahedra and type 2
+//         triangles; the label is the first physical tag of the element's entity, else the entity
+//         tag; other elements ignored (in a binary file, a type unknown to the reader is refused).
 // Orientation is not checked (TetMesh::validate does); index ranges are.
 TetMesh read_volume(const std::filesystem::path& path);
 
