@@ -23,6 +23,8 @@
 
 #include "anatomesh/core/error.h"
 #include "anatomesh/core/timer.h"
+#include "anatomesh/mesh_io/solution_io.h"
+#include "anatomesh/metric/metric_operations.h"
 #include "anatomesh/image_io/image_io.h"
 #include "anatomesh/mesh_io/atomic_file.h"
 #include "anatomesh/mesh_io/surface_io.h"
@@ -262,6 +264,38 @@ InfoKinds info_kinds(const std::filesystem::path& file) {
 int info_command(const std::string& path) {
   const std::filesystem::path file(path);
   if (!std::filesystem::exists(file)) throw Error(path + ": not found");
+  if (lowercase(file.extension().string()) == ".sol") {
+    // A metric or size file (what metric and remesh write, and what --metric reads): its values
+    // and the range of sizes they give, in mm.
+    const VertexSolution solution = read_medit_solution(file);
+    double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+    std::size_t not_sizes = 0;
+    for (std::size_t v = 0; v < solution.size(); ++v) {
+      std::array<double, 2> range{};
+      if (solution.kind == VertexSolution::Kind::kScalar) {
+        range = {solution.scalars[v], solution.scalars[v]};
+      } else {
+        const SymmetricEigen e = eigen_decomposition(solution.tensors[v]);
+        if (!(e.values[0] > 0.0) || !std::isfinite(e.values[2])) {
+          ++not_sizes;
+          continue;
+        }
+        range = {1.0 / std::sqrt(e.values[2]), 1.0 / std::sqrt(e.values[0])};
+      }
+      if (!(range[0] > 0.0) || !std::isfinite(range[1])) {
+        ++not_sizes;
+        continue;
+      }
+      smallest = std::min(smallest, range[0]);
+      largest = std::max(largest, range[1]);
+    }
+    nlohmann::json sol = {{"file", path}, {"kind", "solution"}, {"values", solution.size()},
+                          {"type", solution.kind == VertexSolution::Kind::kScalar ? "sizes" : "metric tensors"},
+                          {"values_that_are_no_size", not_sizes}};
+    if (largest > 0.0) sol["size_range_mm"] = {smallest, largest};
+    std::cout << sol.dump(2) << "\n";
+    return 0;
+  }
   const InfoKinds kinds = info_kinds(file);
   nlohmann::json info;
   std::vector<std::string> errors;
@@ -485,7 +519,7 @@ int main(int argc, char** argv) {
   SectionFlags volume_flags(*volume, "volume");
 
   // info
-  auto* info = app.add_subcommand("info", "Counts, bounding box and checks of a mesh, or the geometry of an image");
+  auto* info = app.add_subcommand("info", "Counts, bounding box and checks of a mesh, the geometry of an image, or the sizes of a Medit .sol");
   std::string info_file;
   info->add_option("FILE", info_file, "Surface, volume mesh or image")->required();
 

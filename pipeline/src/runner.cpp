@@ -509,6 +509,7 @@ MetricStageResult run_metric_stage(const SurfaceMesh& surface, const CaseConfig&
                           {"anisotropy_mean", report.anisotropy_mean},
                           {"anisotropy_max", report.anisotropy_max},
                           {"gradation_corrected_vertices", report.gradation_report.corrected_vertices},
+                          {"gradation_floored_vertices", report.gradation_report.floored_vertices},
                           {"gradation_edge_checks", report.gradation_report.edge_checks},
                           {"curvature_seconds", report.curvature_seconds},
                           {"metric_seconds", report.metric_seconds},

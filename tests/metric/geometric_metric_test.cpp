@@ -182,6 +182,39 @@ TEST(Gradation, NoEdgeViolatesTheBoundOnRandomFields) {
   }
 }
 
+// Frames that turn from vertex to vertex (a torus's principal directions) at a gradation near 1:
+// intersections of crossing metrics drifted below the smallest size in the field (a probe: a third
+// of it, and 5x the triangles of the isotropic field). A graded field needs no size below it; the
+// floor's one intersection with each vertex's own metric (so that no size grows) may leave it a
+// few percent under.
+TEST(Gradation, TurningFramesNeverGoBelowTheFieldsSmallestSize) {
+  const double major = 11.0, minor = 4.0, along = 2.5, across = 0.8;
+  const SurfaceMesh torus = testing::make_torus(48, 20, major, minor);
+  MetricField field;
+  field.anisotropic = true;
+  for (std::uint32_t i = 0; i < torus.vertex_slot_count(); ++i) {
+    const Vector3 p = torus.position(VertexId(i));
+    const Vector3 ring = normalized(Vector3{p.x, p.y, 0.0});
+    const Vector3 toroidal = normalized(Vector3{-p.y, p.x, 0.0});
+    const Vector3 normal = normalized(p - major * ring);
+    field.metrics.push_back(metric_from_sizes(toroidal, cross(normal, toroidal), normal, along, across, across));
+  }
+  for (const double gradation : {1.0, 1.01, 1.3}) {
+    MetricField graded = field;
+    const GradationReport report = grade_metric(torus, graded, gradation);
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const SymmetricMatrix3& metric : graded.metrics) smallest = std::min(smallest, size_range(metric)[0]);
+    EXPECT_GE(smallest, 0.9 * across) << "beta " << gradation << ", " << report.floored_vertices << " floored";
+    if (gradation == 1.0) {
+      // The uniform field of the smallest size is where β = 1 leads (and the floor is needed).
+      double largest = 0.0;
+      for (const SymmetricMatrix3& metric : graded.metrics) largest = std::max(largest, size_range(metric)[1]);
+      EXPECT_LT(largest, along);
+      EXPECT_GT(report.floored_vertices, 0u);
+    }
+  }
+}
+
 TEST(Gradation, SizesGrowAwayFromOneSmallFeatureAtTheAllowedRate) {
   const SurfaceMesh grid = testing::make_grid(40, 40, 0.5);
   const double h_small = 0.05, h_large = 4.0, gradation = 1.4;

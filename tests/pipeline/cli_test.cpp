@@ -228,6 +228,13 @@ TEST(Cli, UserMetricsNameDroppedVerticesAndAreNotOverwritten) {
   EXPECT_NE(result.output.find("the --metric file itself"), std::string::npos) << result.output;
   EXPECT_EQ(read_text_file(folder.path() / "given.sol"), given);
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "given.mesh"));
+  // `info` reads a .sol (a probe found it refused): its values and the sizes they give.
+  result = run_cli("info seven.sol", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json sol = nlohmann::json::parse(result.output);
+  EXPECT_EQ(sol["kind"], "solution");
+  EXPECT_EQ(sol["values"], 7);
+  EXPECT_DOUBLE_EQ(sol["size_range_mm"][0].get<double>(), 0.5);
   // Tensors that are not positive definite, refused by metric and remesh, were taken by the volume
   // stage by their smallest eigenvalue's size.
   write_text_file(folder.path() / "six.off", "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n"

@@ -51,28 +51,6 @@ class NodeTable {
   std::unordered_map<std::int64_t, std::uint32_t> sparse_;
 };
 
-// Skips to the line "$End<name>".
-void skip_section(TextScanner& scanner, std::string_view name, const std::filesystem::path& path) {
-  const std::string end = "$End" + std::string(name.substr(1));
-  std::string_view line;
-  while (scanner.next_line(line)) {
-    if (line == end) return;
-  }
-  fail(path, "section " + std::string(name) + " has no " + end);
-}
-
-void expect_end(TextScanner& scanner, std::string_view name) {
-  const std::string end = "$End" + std::string(name.substr(1));
-  const std::string_view token = scanner.next_token();
-  if (token != end) scanner.fail_at_line("expected " + end + ", found '" + std::string(token.substr(0, 40)) + "'");
-}
-
-std::size_t read_count(TextScanner& scanner, const char* what) {
-  const std::int64_t count = scanner.next_integer(what);
-  if (count < 0) scanner.fail_at_line(std::string("negative ") + what);
-  return static_cast<std::size_t>(count);
-}
-
 // Nodes of each Gmsh element type (the MSH 4.1 reference's list, up to the second-order
 // pyramid); a binary file gives no line to skip an element by, so a type must be known to be
 // skipped. 0: not known.
@@ -81,299 +59,208 @@ int gmsh_element_nodes(std::int64_t type) {
   return type > 0 && type < static_cast<std::int64_t>(std::size(kNodes)) ? kNodes[type] : 0;
 }
 
-// Binary MSH 4.1 (meshio's and `gmsh -bin`'s default): the section names, the format line and
-// $PhysicalNames are text, the rest native-endian ints (4 bytes), size_t (8) and doubles; a
-// file written on a machine of the other byte order is read too (its "1" in $MeshFormat says).
-class BinaryReader {
+// ASCII MSH 4.1: whitespace-separated numbers, errors by line.
+class TextSource {
  public:
-  BinaryReader(std::string_view bytes, std::size_t position, const std::filesystem::path& path)
-      : bytes_(bytes), position_(position), path_(path) {}
+  TextSource(TextScanner& scanner, const std::filesystem::path& path) : scanner_(scanner), path_(path) {}
+  std::string_view section() { return scanner_.next_token(); }
+  std::int64_t tag(const char* what) { return scanner_.next_integer(what); }
+  std::int64_t wide_tag(const char* what) { return scanner_.next_integer(what); }
+  std::uint64_t count(const char* what) {
+    const std::int64_t count = scanner_.next_integer(what);
+    if (count < 0) scanner_.fail_at_line(std::string("negative ") + what);
+    return static_cast<std::uint64_t>(count);
+  }
+  double real(const char* what) { return scanner_.next_double(what); }
+  void expect_end(std::string_view section) {
+    const std::string end = "$End" + std::string(section.substr(1));
+    const std::string_view token = scanner_.next_token();
+    if (token != end) scanner_.fail_at_line("expected " + end + ", found '" + std::string(token.substr(0, 40)) + "'");
+  }
+  // Past the line "$End<name>".
+  void skip_section(std::string_view section) {
+    const std::string end = "$End" + std::string(section.substr(1));
+    std::string_view line;
+    while (scanner_.next_line(line)) {
+      if (line == end) return;
+    }
+    fail(path_, "section " + std::string(section) + " has no " + end);
+  }
+  // Gmsh writes one element per line, so elements of any type are skipped by line.
+  void skip_elements(std::int64_t, std::uint64_t count) {
+    std::string_view line;
+    for (std::uint64_t e = 0; e < count; ++e) {
+      if (!scanner_.next_line(line)) fail(path_, "file ends inside $Elements");
+    }
+  }
+  [[noreturn]] void error(const std::string& message) const { scanner_.fail_at_line(message); }
 
-  // The next line that is not blank, without its end of line.
-  std::string_view line() {
+ private:
+  TextScanner& scanner_;
+  const std::filesystem::path& path_;
+};
+
+// Binary MSH 4.1 (meshio's and `gmsh -bin`'s default): section names and $PhysicalNames are text,
+// the rest native-endian ints (4 bytes: entity tags and dimensions, element types), size_t (8:
+// counts, node and element tags) and doubles; a file written on a machine of the other byte
+// order is read too (its "1" in $MeshFormat says). Errors by byte offset.
+class BinarySource {
+ public:
+  BinarySource(std::string_view bytes, std::size_t position, const std::filesystem::path& path)
+      : bytes_(bytes), position_(position), path_(path) {}
+  // The next line that is not blank, without its end of line; the position is then past it.
+  std::string_view section() {
     while (position_ < bytes_.size() && (bytes_[position_] == '\n' || bytes_[position_] == '\r' || bytes_[position_] == ' ')) ++position_;
     const std::size_t end = std::min(bytes_.find('\n', position_), bytes_.size());
     std::string_view text = bytes_.substr(position_, end - position_);
-    position_ = std::min(end + 1, bytes_.size());  // past the '\n': binary data starts there
+    position_ = std::min(end + 1, bytes_.size());  // binary data starts after the '\n'
     while (!text.empty() && text.back() == '\r') text.remove_suffix(1);
     return text;
   }
   template <class T>
   T value(const char* what) {
-    if (bytes_.size() - position_ < sizeof(T)) fail(path_, std::string("binary MSH ends inside ") + what + " (byte " + std::to_string(position_) + ")");
+    if (bytes_.size() - position_ < sizeof(T)) error(std::string("the file ends inside ") + what);
     T result;
     std::memcpy(&result, bytes_.data() + position_, sizeof(T));
     position_ += sizeof(T);
-    if (swap_) result = swapped(result);
+    if (swap_) {
+      unsigned char raw[sizeof(T)];
+      std::memcpy(raw, &result, sizeof(T));
+      std::reverse(raw, raw + sizeof(T));
+      std::memcpy(&result, raw, sizeof(T));
+    }
     return result;
   }
-  std::int64_t integer(const char* what) { return value<std::int32_t>(what); }
+  std::int64_t tag(const char* what) { return value<std::int32_t>(what); }
+  std::int64_t wide_tag(const char* what) { return static_cast<std::int64_t>(value<std::uint64_t>(what)); }
   std::uint64_t count(const char* what) {
-    const std::uint64_t n = value<std::uint64_t>(what);
+    const std::uint64_t count = value<std::uint64_t>(what);
     // Every counted item takes at least four bytes: a count beyond the file is a corrupt one.
-    if (n > (bytes_.size() - position_) / 4) fail(path_, std::string("binary MSH: ") + what + " " + std::to_string(n) + " exceeds the file");
-    return n;
+    if (count > (bytes_.size() - position_) / 4) error(std::string(what) + " " + std::to_string(count) + " exceeds the file");
+    return count;
   }
+  double real(const char* what) { return value<double>(what); }
   void expect_end(std::string_view section) {
     const std::string end = "$End" + std::string(section.substr(1));
-    const std::string_view found = line();
-    if (found != end) fail(path_, "binary MSH: expected " + end + " after " + std::string(section) + ", found '" + std::string(found.substr(0, 40)) + "'");
+    const std::string_view found = this->section();
+    if (found != end) error("expected " + end + ", found '" + std::string(found.substr(0, 40)) + "'");
   }
-  // Past "$End<name>", for the sections not read (text or binary alike).
+  // Past "$End<name>", for the sections not read, text ($PhysicalNames) or binary alike.
   void skip_section(std::string_view section) {
     const std::string end = "\n$End" + std::string(section.substr(1));
     const std::size_t found = bytes_.find(end, position_);
-    if (found == std::string_view::npos) fail(path_, "binary MSH: section " + std::string(section) + " has no $End" + std::string(section.substr(1)));
+    if (found == std::string_view::npos) error("section " + std::string(section) + " has no $End" + std::string(section.substr(1)));
     position_ = found + end.size();
   }
+  void skip_elements(std::int64_t type, std::uint64_t count) {
+    const int nodes = gmsh_element_nodes(type);
+    if (nodes == 0) error("element type " + std::to_string(type) + " is not one this reader knows, so it cannot be skipped");
+    const std::uint64_t bytes = count * (1 + static_cast<std::uint64_t>(nodes)) * sizeof(std::uint64_t);
+    if (bytes > bytes_.size() - position_) error("the file ends inside $Elements");
+    position_ += bytes;
+  }
   void set_swap(bool swap) { swap_ = swap; }
-  [[noreturn]] void error(const std::string& message) const { fail(path_, "binary MSH: " + message); }
+  [[noreturn]] void error(const std::string& message) const {
+    fail(path_, "binary MSH, byte " + std::to_string(position_) + ": " + message);
+  }
 
  private:
-  template <class T>
-  static T swapped(T value) {
-    unsigned char raw[sizeof(T)];
-    std::memcpy(raw, &value, sizeof(T));
-    std::reverse(raw, raw + sizeof(T));
-    std::memcpy(&value, raw, sizeof(T));
-    return value;
-  }
   std::string_view bytes_;
   std::size_t position_;
   const std::filesystem::path& path_;
   bool swap_ = false;
 };
 
-// From the byte after "$MeshFormat\n4.1 1 8" to the end; the same mesh as the text reader makes.
-TetMesh read_gmsh_binary(std::string_view bytes, std::size_t position, const std::filesystem::path& path) {
-  // The format line ends after "8"; then the int 1 in the writer's byte order.
-  const std::size_t after_line = bytes.find('\n', position);
-  if (after_line == std::string_view::npos) fail(path, "binary MSH: $MeshFormat ends early");
-  BinaryReader reader(bytes, after_line + 1, path);
-  const std::int32_t one = reader.value<std::int32_t>("the byte-order mark");
-  if (one != 1) {
-    std::int32_t reversed = 0;
-    for (int i = 0; i < 4; ++i) reversed |= ((one >> (8 * i)) & 0xff) << (8 * (3 - i));
-    if (reversed != 1) reader.error("the byte-order mark of $MeshFormat is " + std::to_string(one) + ", not 1");
-    reader.set_swap(true);
-  }
-  reader.expect_end("$MeshFormat");
-  TetMesh mesh;
-  std::map<std::pair<int, std::int64_t>, std::int32_t> entity_labels;
-  NodeTable nodes;
-  bool seen_nodes = false, seen_elements = false;
-  for (std::string_view section = reader.line(); !section.empty(); section = reader.line()) {
-    if (section.front() != '$') reader.error("expected a $Section, found '" + std::string(section.substr(0, 40)) + "'");
-    if (section == "$Entities") {
-      std::uint64_t counts[4];
-      for (std::uint64_t& count : counts) count = reader.count("entity count");
-      for (int dimension = 0; dimension < 4; ++dimension) {
-        for (std::uint64_t e = 0; e < counts[dimension]; ++e) {
-          const std::int64_t tag = reader.integer("entity tag");
-          for (int i = 0; i < (dimension == 0 ? 3 : 6); ++i) reader.value<double>("entity coordinate");
-          const std::uint64_t physical_count = reader.count("physical tag count");
-          std::int32_t label = static_cast<std::int32_t>(tag);
-          for (std::uint64_t p = 0; p < physical_count; ++p) {
-            const std::int64_t physical = reader.integer("physical tag");
-            if (p == 0) label = static_cast<std::int32_t>(physical);
-          }
-          if (dimension > 0) {
-            const std::uint64_t bounding = reader.count("bounding entity count");
-            for (std::uint64_t b = 0; b < bounding; ++b) reader.integer("bounding entity tag");
-          }
-          entity_labels[{dimension, tag}] = label;
-        }
-      }
-      reader.expect_end(section);
-    } else if (section == "$Nodes") {
-      const std::uint64_t blocks = reader.count("node block count");
-      const std::uint64_t count = reader.count("node count");
-      const auto min_tag = static_cast<std::int64_t>(reader.value<std::uint64_t>("minimum node tag"));
-      const auto max_tag = static_cast<std::int64_t>(reader.value<std::uint64_t>("maximum node tag"));
-      nodes.reserve(min_tag, max_tag, count);
-      mesh.points.reserve(count);
-      std::vector<std::int64_t> tags;
-      for (std::uint64_t b = 0; b < blocks; ++b) {
-        const std::int64_t dimension = reader.integer("entity dimension");
-        reader.integer("entity tag");
-        const std::int64_t parametric = reader.integer("parametric flag");
-        const std::uint64_t block_count = reader.count("nodes in block");
-        tags.resize(block_count);
-        for (std::int64_t& tag : tags) tag = static_cast<std::int64_t>(reader.value<std::uint64_t>("node tag"));
-        for (const std::int64_t tag : tags) {
-          Vector3 p;
-          p.x = reader.value<double>("node x");
-          p.y = reader.value<double>("node y");
-          p.z = reader.value<double>("node z");
-          if (parametric != 0) {
-            for (std::int64_t i = 0; i < dimension; ++i) reader.value<double>("node parametric coordinate");
-          }
-          if (nodes.find(tag) != NodeTable::kMissing) reader.error("node " + std::to_string(tag) + " defined twice");
-          nodes.add(tag, static_cast<std::uint32_t>(mesh.points.size()));
-          mesh.points.push_back(p);
-        }
-      }
-      reader.expect_end(section);
-      seen_nodes = true;
-    } else if (section == "$Elements") {
-      if (!seen_nodes) reader.error("$Elements before $Nodes");
-      const std::uint64_t blocks = reader.count("element block count");
-      reader.count("element count");
-      reader.value<std::uint64_t>("minimum element tag");
-      reader.value<std::uint64_t>("maximum element tag");
-      for (std::uint64_t b = 0; b < blocks; ++b) {
-        const std::int64_t dimension = reader.integer("entity dimension");
-        const std::int64_t entity = reader.integer("entity tag");
-        const std::int64_t type = reader.integer("element type");
-        const std::uint64_t block_count = reader.count("elements in block");
-        const int corners = gmsh_element_nodes(type);
-        if (corners == 0) reader.error("element type " + std::to_string(type) + " is not one this reader knows");
-        const auto found = entity_labels.find({static_cast<int>(dimension), entity});
-        const std::int32_t label = found != entity_labels.end() ? found->second : static_cast<std::int32_t>(entity);
-        for (std::uint64_t e = 0; e < block_count; ++e) {
-          const std::uint64_t element_tag = reader.value<std::uint64_t>("element tag");
-          std::array<std::uint32_t, 4> vertices{};
-          for (int i = 0; i < corners; ++i) {
-            const auto node = static_cast<std::int64_t>(reader.value<std::uint64_t>("element node tag"));
-            if (type != kGmshTriangle && type != kGmshTetrahedron) continue;
-            const std::uint32_t index = nodes.find(node);
-            if (index == NodeTable::kMissing) {
-              reader.error("element " + std::to_string(element_tag) + " references node " + std::to_string(node) + ", which is not in $Nodes");
-            }
-            vertices[i] = index;
-          }
-          if (type == kGmshTriangle) {
-            mesh.boundary_triangles.push_back({vertices[0], vertices[1], vertices[2]});
-            mesh.boundary_labels.push_back(label);
-          } else if (type == kGmshTetrahedron) {
-            mesh.tetrahedra.push_back(vertices);
-            mesh.region_labels.push_back(label);
-          }
-        }
-      }
-      reader.expect_end(section);
-      seen_elements = true;
-    } else {
-      reader.skip_section(section);  // $PhysicalNames (text), $NodeData, $Periodic, ...
-    }
-  }
-  if (!seen_elements) fail(path, "no $Elements section");
-  return mesh;
-}
-
-}  // namespace
-
-TetMesh read_gmsh(const std::filesystem::path& path) {
-  const std::string bytes = read_whole_file(path);
-  TextScanner scanner(bytes, path);
+// The sections after $MeshFormat, in either encoding.
+template <class Source>
+TetMesh read_sections(Source& source, const std::filesystem::path& path) {
   TetMesh mesh;
   // (dimension, entity tag) -> label: the entity's first physical tag, else its own tag.
   std::map<std::pair<int, std::int64_t>, std::int32_t> entity_labels;
   NodeTable nodes;
-  bool seen_format = false;
   bool seen_nodes = false;
   bool seen_elements = false;
-  for (std::string_view section = scanner.next_token(); !section.empty(); section = scanner.next_token()) {
-    if (section.front() != '$') scanner.fail_at_line("expected a $Section, found '" + std::string(section.substr(0, 40)) + "'");
-    if (section == "$MeshFormat") {
-      const std::string_view version = scanner.next_token();
-      if (version.substr(0, 3) != "4.1") {
-        scanner.fail_at_line("MSH version " + std::string(version) + " is not supported; only MSH 4.1 is");
-      }
-      const std::int64_t file_type = scanner.next_integer("file type");
-      const std::int64_t data_size = scanner.next_integer("data size");
-      if (file_type == 1) {
-        if (data_size != 8) scanner.fail_at_line("binary MSH with a data size of " + std::to_string(data_size) + " is not supported (8 is)");
-        // The format line is the file's first text: the binary reader takes it from there.
-        const std::size_t format = bytes.find("$MeshFormat");
-        return read_gmsh_binary(bytes, bytes.find('\n', format) + 1, path);
-      }
-      if (file_type != 0) scanner.fail_at_line("MSH file type " + std::to_string(file_type) + " is neither ASCII (0) nor binary (1)");
-      expect_end(scanner, section);
-      seen_format = true;
-    } else if (section == "$Entities") {
-      std::size_t counts[4];
-      for (std::size_t& count : counts) count = read_count(scanner, "entity count");
+  for (std::string_view section = source.section(); !section.empty(); section = source.section()) {
+    if (section.front() != '$') source.error("expected a $Section, found '" + std::string(section.substr(0, 40)) + "'");
+    if (section == "$Entities") {
+      std::uint64_t counts[4];
+      for (std::uint64_t& count : counts) count = source.count("entity count");
       for (int dimension = 0; dimension < 4; ++dimension) {
-        for (std::size_t e = 0; e < counts[dimension]; ++e) {
-          const std::int64_t tag = scanner.next_integer("entity tag");
+        for (std::uint64_t e = 0; e < counts[dimension]; ++e) {
+          const std::int64_t tag = source.tag("entity tag");
           const int coordinates = dimension == 0 ? 3 : 6;  // points: x y z; others: bounding box
-          for (int i = 0; i < coordinates; ++i) scanner.next_double("entity coordinate");
-          const std::size_t physical_count = read_count(scanner, "physical tag count");
+          for (int i = 0; i < coordinates; ++i) source.real("entity coordinate");
+          const std::uint64_t physical_count = source.count("physical tag count");
           std::int32_t label = static_cast<std::int32_t>(tag);
-          for (std::size_t p = 0; p < physical_count; ++p) {
-            const std::int64_t physical = scanner.next_integer("physical tag");
+          for (std::uint64_t p = 0; p < physical_count; ++p) {
+            const std::int64_t physical = source.tag("physical tag");
             if (p == 0) label = static_cast<std::int32_t>(physical);
           }
           if (dimension > 0) {
-            const std::size_t bounding = read_count(scanner, "bounding entity count");
-            for (std::size_t b = 0; b < bounding; ++b) scanner.next_integer("bounding entity tag");
+            const std::uint64_t bounding = source.count("bounding entity count");
+            for (std::uint64_t b = 0; b < bounding; ++b) source.tag("bounding entity tag");
           }
           entity_labels[{dimension, tag}] = label;
         }
       }
-      expect_end(scanner, section);
+      source.expect_end(section);
     } else if (section == "$Nodes") {
-      const std::size_t blocks = read_count(scanner, "node block count");
-      const std::size_t count = read_count(scanner, "node count");
-      const std::int64_t min_tag = scanner.next_integer("minimum node tag");
-      const std::int64_t max_tag = scanner.next_integer("maximum node tag");
+      const std::uint64_t blocks = source.count("node block count");
+      const std::uint64_t count = source.count("node count");
+      const std::int64_t min_tag = source.wide_tag("minimum node tag");
+      const std::int64_t max_tag = source.wide_tag("maximum node tag");
       nodes.reserve(min_tag, max_tag, count);
       mesh.points.reserve(count);
       std::vector<std::int64_t> tags;
-      for (std::size_t b = 0; b < blocks; ++b) {
-        const std::int64_t dimension = scanner.next_integer("entity dimension");
-        scanner.next_integer("entity tag");
-        const std::int64_t parametric = scanner.next_integer("parametric flag");
-        const std::size_t block_count = read_count(scanner, "nodes in block");
+      for (std::uint64_t b = 0; b < blocks; ++b) {
+        const std::int64_t dimension = source.tag("entity dimension");
+        source.tag("entity tag");
+        const std::int64_t parametric = source.tag("parametric flag");
+        const std::uint64_t block_count = source.count("nodes in block");
         tags.resize(block_count);
-        for (std::int64_t& tag : tags) tag = scanner.next_integer("node tag");
-        for (std::int64_t tag : tags) {
+        for (std::int64_t& tag : tags) tag = source.wide_tag("node tag");
+        for (const std::int64_t tag : tags) {
           Vector3 p;
-          p.x = scanner.next_double("node x");
-          p.y = scanner.next_double("node y");
-          p.z = scanner.next_double("node z");
+          p.x = source.real("node x");
+          p.y = source.real("node y");
+          p.z = source.real("node z");
           if (parametric != 0) {
-            for (std::int64_t i = 0; i < dimension; ++i) scanner.next_double("node parametric coordinate");
+            for (std::int64_t i = 0; i < dimension; ++i) source.real("node parametric coordinate");
           }
-          if (nodes.find(tag) != NodeTable::kMissing) scanner.fail_at_line("node " + std::to_string(tag) + " defined twice");
+          if (nodes.find(tag) != NodeTable::kMissing) source.error("node " + std::to_string(tag) + " defined twice");
           nodes.add(tag, static_cast<std::uint32_t>(mesh.points.size()));
           mesh.points.push_back(p);
         }
       }
-      expect_end(scanner, section);
+      source.expect_end(section);
       seen_nodes = true;
     } else if (section == "$Elements") {
-      if (!seen_nodes) scanner.fail_at_line("$Elements before $Nodes");
-      const std::size_t blocks = read_count(scanner, "element block count");
-      read_count(scanner, "element count");
-      scanner.next_integer("minimum element tag");
-      scanner.next_integer("maximum element tag");
-      for (std::size_t b = 0; b < blocks; ++b) {
-        const std::int64_t dimension = scanner.next_integer("entity dimension");
-        const std::int64_t entity = scanner.next_integer("entity tag");
-        const std::int64_t type = scanner.next_integer("element type");
-        const std::size_t block_count = read_count(scanner, "elements in block");
+      if (!seen_nodes) source.error("$Elements before $Nodes");
+      const std::uint64_t blocks = source.count("element block count");
+      source.count("element count");
+      source.wide_tag("minimum element tag");
+      source.wide_tag("maximum element tag");
+      for (std::uint64_t b = 0; b < blocks; ++b) {
+        const std::int64_t dimension = source.tag("entity dimension");
+        const std::int64_t entity = source.tag("entity tag");
+        const std::int64_t type = source.tag("element type");
+        const std::uint64_t block_count = source.count("elements in block");
         const auto found = entity_labels.find({static_cast<int>(dimension), entity});
         const std::int32_t label = found != entity_labels.end() ? found->second : static_cast<std::int32_t>(entity);
         if (type != kGmshTriangle && type != kGmshTetrahedron) {
-          // Gmsh writes one element per line, so other types (and their node counts) are skipped by line.
-          std::string_view line;
-          for (std::size_t e = 0; e < block_count; ++e) {
-            if (!scanner.next_line(line)) fail(path, "file ends inside $Elements");
-          }
+          source.skip_elements(type, block_count);
           continue;
         }
         const int corners = type == kGmshTriangle ? 3 : 4;
-        for (std::size_t e = 0; e < block_count; ++e) {
-          const std::int64_t element_tag = scanner.next_integer("element tag");
+        for (std::uint64_t e = 0; e < block_count; ++e) {
+          const std::int64_t element_tag = source.wide_tag("element tag");
           std::array<std::uint32_t, 4> vertices{};
           for (int i = 0; i < corners; ++i) {
-            const std::int64_t node = scanner.next_integer("element node tag");
+            const std::int64_t node = source.wide_tag("element node tag");
             const std::uint32_t index = nodes.find(node);
             if (index == NodeTable::kMissing) {
-              scanner.fail_at_line("element " + std::to_string(element_tag) + " references node " + std::to_string(node) +
-                                   ", which is not in $Nodes");
+              source.error("element " + std::to_string(element_tag) + " references node " + std::to_string(node) +
+                           ", which is not in $Nodes");
             }
             vertices[i] = index;
           }
@@ -386,15 +273,47 @@ TetMesh read_gmsh(const std::filesystem::path& path) {
           }
         }
       }
-      expect_end(scanner, section);
+      source.expect_end(section);
       seen_elements = true;
     } else {
-      skip_section(scanner, section, path);  // $PhysicalNames, $NodeData, $Periodic, ...
+      source.skip_section(section);  // $PhysicalNames, $NodeData, $Periodic, ...
     }
   }
-  if (!seen_format) fail(path, "not a Gmsh file: no $MeshFormat section");
   if (!seen_elements) fail(path, "no $Elements section");
   return mesh;
+}
+
+}  // namespace
+
+TetMesh read_gmsh(const std::filesystem::path& path) {
+  const std::string bytes = read_whole_file(path);
+  TextScanner scanner(bytes, path);
+  // $MeshFormat comes first (the format's rule): its file type says how the rest is read.
+  if (scanner.next_token() != "$MeshFormat") fail(path, "not a Gmsh file: no $MeshFormat section first");
+  const std::string_view version = scanner.next_token();
+  if (version.substr(0, 3) != "4.1") scanner.fail_at_line("MSH version " + std::string(version) + " is not supported; only MSH 4.1 is");
+  const std::int64_t file_type = scanner.next_integer("file type");
+  const std::int64_t data_size = scanner.next_integer("data size");
+  if (file_type == 1) {
+    if (data_size != 8) scanner.fail_at_line("binary MSH with a data size of " + std::to_string(data_size) + " is not supported (8 is)");
+    // After the format line, the int 1 in the writer's byte order.
+    const std::size_t line_end = bytes.find('\n', bytes.find("$MeshFormat") + 12);
+    if (line_end == std::string::npos) fail(path, "binary MSH: $MeshFormat ends early");
+    BinarySource source(bytes, line_end + 1, path);
+    const std::int32_t one = source.value<std::int32_t>("the byte-order mark");
+    if (one != 1) {
+      source.set_swap(true);
+      BinarySource swapped(bytes, line_end + 1, path);
+      swapped.set_swap(true);
+      if (swapped.value<std::int32_t>("the byte-order mark") != 1) source.error("the byte-order mark of $MeshFormat is not 1 in either byte order");
+    }
+    source.expect_end("$MeshFormat");
+    return read_sections(source, path);
+  }
+  if (file_type != 0) scanner.fail_at_line("MSH file type " + std::to_string(file_type) + " is neither ASCII (0) nor binary (1)");
+  TextSource source(scanner, path);
+  source.expect_end("$MeshFormat");
+  return read_sections(source, path);
 }
 
 namespace {

@@ -193,6 +193,16 @@ GradationReport grade_metric(const SurfaceMesh& mesh, MetricField& field, double
     sizes.resize(slots);
     for (std::uint32_t i = 0; i < slots; ++i) sizes[i] = 1.0 / std::sqrt(field.metrics[i].xx);
   }
+  // The smallest size anywhere in the field before grading: a graded field never needs a smaller
+  // one (the uniform field of that size meets every bound and lies inside every vertex's metric).
+  double smallest_size = std::numeric_limits<double>::infinity();
+  std::vector<SymmetricMatrix3> original;
+  if (field.anisotropic) {
+    original = field.metrics;
+    for (std::uint32_t i = 0; i < slots; ++i) {
+      if (mesh.is_vertex_alive(VertexId(i))) smallest_size = std::min(smallest_size, size_range(field.metrics[i])[0]);
+    }
+  }
   while (!work.empty()) {
     const std::uint32_t a = work.front();
     work.pop_front();
@@ -234,6 +244,24 @@ GradationReport grade_metric(const SurfaceMesh& mesh, MetricField& field, double
   if (!field.anisotropic) {
     for (std::uint32_t i = 0; i < slots; ++i) {
       if (corrected[i]) field.metrics[i] = SymmetricMatrix3::isotropic(sizes[i]);
+    }
+  } else {
+    // Intersections by simultaneous reduction are exact for metrics that share their axes, but
+    // of two that cross, the result can lie inside the ball both contain; repeated over frames
+    // that turn from vertex to vertex (a torus) at a gradation near 1, the sizes drifted to a
+    // third of the field's smallest (a probe: 47,736 triangles where isotropic sizes gave 8,944).
+    // No size is left below the field's smallest, nor above the vertex's own before grading
+    // (grading only ever reduces sizes: the floored metric is intersected with the original).
+    const double largest_eigenvalue = 1.0 / (smallest_size * smallest_size);
+    for (std::uint32_t i = 0; i < slots; ++i) {
+      if (!corrected[i]) continue;
+      const SymmetricEigen e = eigen_decomposition(field.metrics[i]);
+      if (!(e.values[2] > largest_eigenvalue * (1.0 + kRelativeTolerance))) continue;
+      const SymmetricMatrix3 floored = compose_symmetric(
+          {std::min(e.values[0], largest_eigenvalue), std::min(e.values[1], largest_eigenvalue), std::min(e.values[2], largest_eigenvalue)},
+          e.vectors);
+      field.metrics[i] = intersect_metrics(floored, original[i]);
+      ++report.floored_vertices;
     }
   }
   for (std::uint8_t flag : corrected) report.corrected_vertices += flag;

@@ -46,6 +46,9 @@ struct GradationReport {
   std::size_t edge_checks = 0;         // edge visits of the work list until the fixed point
   std::size_t corrected_vertices = 0;  // vertices whose metric was reduced at least once
   std::size_t corrections = 0;         // reductions (a vertex may be reduced several times)
+  // Anisotropic: vertices whose graded metric asked for a size below the field's smallest before
+  // grading, raised to it (the drift of intersections of crossing metrics; grade_metric).
+  std::size_t floored_vertices = 0;
   double seconds = 0.0;
 };
 
