@@ -215,6 +215,14 @@ std::string CaseConfig::to_yaml() const {
   return text.str();
 }
 
+std::string lowercase_extension(const std::filesystem::path& path) {
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (name.size() > 7 && name.ends_with(".nii.gz")) return ".nii.gz";
+  const auto dot = name.rfind('.');
+  return dot == std::string::npos ? std::string() : name.substr(dot);
+}
+
 CaseConfig default_case() {
   CaseConfig config;
   for (const KeyDescriptor& key : configuration_keys()) config.set(key, key.default_value, false);
@@ -302,8 +310,7 @@ void finalize_case(CaseConfig& config, const std::string& where) {
   // surface stage reconstructs; .vtk may be an image: the run decides those from the content.)
   if (has_input && config.is_set("stages") && std::find(stages.begin(), stages.end(), "surface") != stages.end() &&
       (config.get_string("input_kind") == "auto" || config.get_string("input_kind") == "surface")) {
-    std::string extension = std::filesystem::path(config.get_string("input")).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowercase_extension(config.get_string("input"));
     if (extension == ".stl" || extension == ".obj" || extension == ".vtp" || extension == ".mesh" || config.get_string("input_kind") == "surface") {
       throw Error(config.origin_or("stages", where) + ": stages: 'surface' extracts a surface from an image, but input '" +
                   config.get_string("input") + "' is a surface mesh; leave 'surface' out of stages");
@@ -367,8 +374,7 @@ void finalize_case(CaseConfig& config, const std::string& where) {
         throw Error(config.origin_or(qualified, where) + ": " + qualified + ": '" + file + "' must be a plain file name, written in the case folder (" +
                     kPlainNameRule + ")");
       }
-      std::string extension = std::filesystem::path(file).extension().string();
-      std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      const std::string extension = lowercase_extension(file);
       if (std::find(supported.begin(), supported.end(), extension) == supported.end()) {
         std::string list;
         for (const std::string& known : supported) list += (list.empty() ? "" : ", ") + known;

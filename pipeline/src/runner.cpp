@@ -34,14 +34,6 @@ namespace {
 
 constexpr const char* kVersion = "0.1.0";
 
-std::string lowercase_extension(const std::filesystem::path& path) {
-  std::string name = path.filename().string();
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (name.size() > 7 && name.ends_with(".nii.gz")) return ".nii.gz";
-  const auto dot = name.rfind('.');
-  return dot == std::string::npos ? std::string() : name.substr(dot);
-}
-
 bool is_image_path(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path)) return true;  // a DICOM series folder
   const std::string extension = lowercase_extension(path);
@@ -392,10 +384,10 @@ void warn_of_unusual_input(const SurfaceCheckReport& checks, const std::string& 
 }  // namespace
 
 nlohmann::json run_simplify_stage(SurfaceMesh& surface, const SimplifyOptions& options, const Logger& logger) {
-  warn_of_unusual_input(check_surface(surface), "simplify", logger);
+  const SurfaceCheckReport input_checks = check_surface(surface);
+  warn_of_unusual_input(input_checks, "simplify", logger);
   require_no_crossing(surface, "simplify");
   const SurfaceMesh input = surface;
-  const SurfaceCheckReport input_checks = check_surface(input);
   nlohmann::json json;
   const SimplifyReport report = simplify(surface, options, logger);
   json["simplification"] = to_json(report);
@@ -544,11 +536,11 @@ nlohmann::json to_json(const UnitMeshReport& r) {
 }  // namespace
 
 MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlohmann::json& stage_json, const Logger& logger) {
-  warn_of_unusual_input(check_surface(surface), "remesh", logger);
-  require_no_crossing(surface, "remesh");
   surface.compact();
+  const SurfaceCheckReport input_checks = check_surface(surface);
+  warn_of_unusual_input(input_checks, "remesh", logger);
+  require_no_crossing(surface, "remesh");
   const SurfaceMesh input = surface;
-  const SurfaceCheckReport input_checks = check_surface(input);
   RemeshOptions options;
   read_tolerance(config, "remesh", options.hausdorff, options.hausdorff_relative);
   options.ridge_angle_deg = config.get_real("remesh.ridge_angle_deg");

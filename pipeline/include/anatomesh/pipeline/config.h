@@ -72,4 +72,8 @@ std::map<std::int32_t, std::string> parse_id_names(const CaseConfig& config, con
 // A case with every key at its default (for one-shot subcommands to fill from flags).
 CaseConfig default_case();
 
+// A file name's extension in lower case with its dot (".stl"; ".nii.gz" whole), "" when none: how
+// the config and the runner tell formats apart.
+std::string lowercase_extension(const std::filesystem::path& path);
+
 }  // namespace anatomesh::pipeline
