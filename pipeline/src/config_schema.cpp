@@ -253,7 +253,8 @@ const std::vector<KeyDescriptor>& table() {
       {"volume", "max_volume", ValueType::kReal, "mm^3", 0.0, 0.0, kInfinity, {},
        "Upper bound on each tetrahedron's volume (TetGen -a); 0 means no bound.", ""},
       {"volume", "timeout_seconds", ValueType::kReal, "s", 600.0, 1.0, 86400.0, {},
-       "TetGen runs in a child process that is stopped after this long.", ""},
+       "Each TetGen run goes in a child process that is stopped after this long (two runs when volume_gradation is "
+       "on: the background mesh, then the graded one).", ""},
       {"volume", "preflight", ValueType::kBool, "", true, 0, 0, {},
        "Check the surface (closed, manifold, no self-intersection, no degenerate triangle) before TetGen.", ""},
       {"volume", "volume_gradation", ValueType::kReal, "", 1.3, 0.0, 10.0, {},
