@@ -206,7 +206,9 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "hausdorff_relative", ValueType::kReal, "", 0.001, 1e-7, 0.5, {},
        "Tolerance as a fraction of the input's bounding-box diagonal (0.001 = 0.1%); used when hausdorff is not given.", ""},
       {"remesh", "h_min", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
-       kHMinHelp, ""},
+       "Smallest size (MMG's hmin). Not given: 0.001 of the bounding-box diagonal (at most h_max). The Hausdorff "
+       "tolerance comes first: an edge whose collapse would take the surface farther than it from the input stays "
+       "shorter (the report counts edges_shorter_than_h_min, and the run warns past a tenth).", ""},
       {"remesh", "h_max", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
        kHMaxHelp, ""},
       {"remesh", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},

@@ -644,6 +644,30 @@ MetricField run_remesh_stage(SurfaceMesh& surface, const CaseConfig& config, nlo
   // Unit edges are the aim, not a promise: a surface whose features the metric cannot follow (a
   // 100 x 0.01 x 0.01 mm box, every operation refused) came back unchanged and silent.
   const double unit = stage_json["remeshing"]["output_in_metric"]["fraction_unit_edges"].get<double>();
+  // A given h_min gives way to the distance bound: an edge whose collapse would take the surface
+  // farther than ε from its input stays, however short. A probe asked for h_min 2 mm on a torus
+  // meshed at ε = 0.04 mm and got edges of a tenth of that, warned of only by the unit-edge share.
+  if (config.has_value("remesh.h_min")) {
+    const double h_min = config.get_real("remesh.h_min");
+    std::size_t edges = 0, short_edges = 0;
+    for (std::uint32_t c = 0; c < 3 * surface.triangle_slot_count(); ++c) {
+      const Corner corner(c);
+      if (!surface.is_triangle_alive(SurfaceMesh::triangle_of(corner))) continue;
+      const Corner other = surface.opposite(corner);
+      if (other.valid() && other.index() < c) continue;
+      ++edges;
+      const double length = distance(surface.position(surface.vertex(SurfaceMesh::next(corner))),
+                                     surface.position(surface.vertex(SurfaceMesh::prev(corner))));
+      short_edges += length < h_min / std::sqrt(2.0) ? 1 : 0;
+    }
+    stage_json["edges_shorter_than_h_min"] = short_edges;
+    if (edges > 0 && 10 * short_edges > edges) {
+      logger.warning("remesh: " + std::to_string(short_edges) + " of " + std::to_string(edges) + " edges are shorter than h_min/sqrt(2) (h_min " +
+                     std::to_string(h_min) + " mm): the Hausdorff tolerance (" + std::to_string(epsilon) +
+                     " mm) keeps them, since collapsing them would take the surface farther from its input; a larger tolerance lets "
+                     "h_min act");
+    }
+  }
   if (unit < 0.5) {
     logger.warning("remesh: only " + std::to_string(100.0 * unit) +
                    "% of the edges are unit in the metric; see the refusals in the report (features closer than the sizes, "

@@ -206,6 +206,23 @@ TEST(Cli, SurfaceStagesWarnOfASoupAndOfANonManifoldVertex) {
   EXPECT_NE(result.output.find("face inward"), std::string::npos) << result.output;
 }
 
+// h_min gives way to the distance bound; a probe found edges of a tenth of h_min warned of only by
+// the unit-edge share. The run names the conflict and the report counts the edges.
+TEST(Cli, RemeshNamesTheEdgesTheToleranceKeepsShorterThanHMin) {
+  TemporaryDirectory folder;
+  ASSERT_EQ(run_cli("phantom sphere -o sphere.nii.gz --size 16 --spacing 1 1 1", folder.path()).exit_code, 0);
+  ASSERT_EQ(run_cli("surface sphere.nii.gz -o sphere.vtp", folder.path()).exit_code, 0);
+  CommandResult result = run_cli("remesh sphere.vtp -o tight.mesh --h-min 4 --hausdorff 0.01 --report tight.json", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("edges are shorter than h_min/sqrt(2)"), std::string::npos) << result.output;
+  const nlohmann::json report = nlohmann::json::parse(read_text_file(folder.path() / "tight.json"));
+  EXPECT_GT(report["edges_shorter_than_h_min"].get<int>(), 0) << report.dump(1).substr(0, 2000);
+  // A tolerance that lets h_min act: no such warning.
+  result = run_cli("remesh sphere.vtp -o loose.mesh --h-min 1 --hausdorff 0.5", folder.path());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(result.output.find("shorter than h_min"), std::string::npos) << result.output;
+}
+
 // A user metric for the input file's own vertex list, unreferenced vertices and all, was refused
 // with a count that named neither; and `remesh --metric X.sol -o X.mesh` wrote its OUT.sol over
 // the given metric.
