@@ -1591,6 +1591,9 @@ std::size_t Remesher<Kind>::repair_pass() {
   return done;
 }
 
+// After this long a run logs each iteration at info level, not only with -v.
+constexpr double kProgressAfterSeconds = 10.0;
+
 template <class Kind>
 MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>& metric, const GeometricSupport& support,
                          const RemeshOptions& options, double epsilon, RemeshReport& report, const Logger& logger) {
@@ -1617,9 +1620,11 @@ MetricField run_remesher(SurfaceMesh& mesh, const std::vector<SymmetricMatrix3>&
     watch = Stopwatch();
     const std::size_t relocations = remesher.relocation_pass();
     pass_seconds[3] += watch.seconds();
-    logger.debug("remesh: iteration " + std::to_string(iteration + 1) + ": " + std::to_string(splits) + " splits, " +
-                 std::to_string(collapses) + " collapses, " + std::to_string(flips) + " flips, " + std::to_string(relocations) +
-                 " relocations, " + std::to_string(mesh.triangle_count()) + " triangles, " + std::to_string(iteration_watch.seconds()) + " s");
+    // A long run shows its progress without -v: a probe's tight tolerance ran minutes in silence.
+    logger.log(setup_watch.seconds() > kProgressAfterSeconds ? LogLevel::kInfo : LogLevel::kDebug,
+               "remesh: iteration " + std::to_string(iteration + 1) + ": " + std::to_string(splits) + " splits, " +
+                   std::to_string(collapses) + " collapses, " + std::to_string(flips) + " flips, " + std::to_string(relocations) +
+                   " relocations, " + std::to_string(mesh.triangle_count()) + " triangles, " + std::to_string(iteration_watch.seconds()) + " s");
     if (splits + collapses + flips == 0) {
       ++iteration;
       break;

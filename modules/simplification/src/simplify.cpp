@@ -1145,6 +1145,9 @@ double resolve_hausdorff(const SurfaceMesh& mesh, const SimplifyOptions& options
   return resolve_hausdorff_tolerance(mesh, options.hausdorff, options.hausdorff_relative, "simplify");
 }
 
+// After this long a run logs each pass at info level, not only with -v.
+constexpr double kProgressAfterSeconds = 10.0;
+
 SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const Logger& logger) {
   const Stopwatch stopwatch;
   const double epsilon = resolve_hausdorff(mesh, options);
@@ -1178,9 +1181,11 @@ SimplifyReport simplify(SurfaceMesh& mesh, const SimplifyOptions& options, const
     const double flip_seconds = watch.seconds();
     watch = Stopwatch();
     simplifier.relocation_pass();
-    logger.debug("simplify: pass " + std::to_string(pass + 1) + ", " + std::to_string(mesh.triangle_count()) + " triangles; collapse " +
-                 std::to_string(collapse_seconds) + " s, flip " + std::to_string(flip_seconds) + " s, relocation " +
-                 std::to_string(watch.seconds()) + " s");
+    // A long run shows its progress without -v: a probe's tight tolerance ran minutes in silence.
+    logger.log(stopwatch.seconds() > kProgressAfterSeconds ? LogLevel::kInfo : LogLevel::kDebug,
+               "simplify: pass " + std::to_string(pass + 1) + ", " + std::to_string(mesh.triangle_count()) + " triangles; collapse " +
+                   std::to_string(collapse_seconds) + " s, flip " + std::to_string(flip_seconds) + " s, relocation " +
+                   std::to_string(watch.seconds()) + " s");
     if (simplifier.collapses + simplifier.flips + simplifier.relocations == before) break;
   }
   // The quality the geometric-mesh issue asks of every triangle: 4√3·area/Σl² ≥ 0.1.
