@@ -183,8 +183,9 @@ const std::vector<KeyDescriptor>& table() {
       {"metric", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
        kHSizeHelp, ""},
       {"metric", "size_file", ValueType::kPath, "", {}, 0, 0, {},
-       "Medit .sol of user sizes (type 1) or metric tensors (type 3), one per surface vertex in the surface's order "
-       "(the vertices its triangles use: a vertex of the file that no triangle uses has none), "
+       "Medit .sol of user sizes (type 1) or metric tensors (type 3; an isotropic run takes each tensor's smallest size), "
+       "one per surface vertex in the surface's order (the vertices its triangles use: a vertex of the file that no "
+       "triangle uses has none), "
        "intersected with the geometric metric; sizes below h_min are raised to it (as MMG truncates a given metric). "
        "Relative to the config file.", ""},
       {"metric", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
@@ -214,8 +215,8 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "h_size", ValueType::kReal, "mm", {}, 1e-9, 1e9, {},
        kHSizeHelp, ""},
       {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
-       "Medit .sol of user sizes (type 1) or tensors (type 3), one per vertex of the remesh stage's input (the vertices "
-       "its triangles use, in their order), intersected "
+       "Medit .sol of user sizes (type 1) or tensors (type 3; an isotropic run takes each tensor's smallest size), one per "
+       "vertex of the remesh stage's input (the vertices its triangles use, in their order), intersected "
        "with the geometric metric (MMG's -sol); sizes below h_min are raised to it. Relative to the config file.", ""},
       {"remesh", "line_tolerance", ValueType::kReal, "", 0.25, 0.01, 1.0, {},
        "Tolerance of the feature lines (ridges, open boundaries, label interfaces and cap rims) as a fraction of "

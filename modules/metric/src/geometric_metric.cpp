@@ -418,7 +418,10 @@ std::vector<SymmetricMatrix3> user_metric_from_solution(const VertexSolution& so
   for (std::size_t i = 0; i < vertex_count; ++i) {
     if (solution.kind == VertexSolution::Kind::kScalar) {
       const double size = solution.scalars[i];
-      if (!(size > 0.0) || !std::isfinite(size)) throw Error(source + ": size " + number(size) + " of vertex " + std::to_string(i + 1) + " is not positive");
+      if (!(size > 0.0) || !std::isfinite(size)) {
+        throw Error(source + ": size " + number(size) + " of vertex " + std::to_string(i + 1) + " is not " +
+                    (std::isnan(size) || std::isinf(size) ? "a finite number" : "positive") + " (a length in mm)");
+      }
       metrics[i] = SymmetricMatrix3::isotropic(size);
     } else {
       metrics[i] = solution.tensors[i];
