@@ -297,7 +297,9 @@ TetMesh read_gmsh(const std::filesystem::path& path) {
   if (file_type == 1) {
     if (data_size != 8) scanner.fail_at_line("binary MSH with a data size of " + std::to_string(data_size) + " is not supported (8 is)");
     // After the format line, the int 1 in the writer's byte order.
-    const std::size_t line_end = bytes.find('\n', bytes.find("$MeshFormat") + 12);
+    std::size_t line_start = bytes.find("$MeshFormat") + std::string_view("$MeshFormat").size();
+    while (line_start < bytes.size() && (bytes[line_start] == '\r' || bytes[line_start] == '\n' || bytes[line_start] == ' ')) ++line_start;
+    const std::size_t line_end = bytes.find('\n', line_start);
     if (line_end == std::string::npos) fail(path, "binary MSH: $MeshFormat ends early");
     BinarySource source(bytes, line_end + 1, path);
     const std::int32_t one = source.value<std::int32_t>("the byte-order mark");
