@@ -213,6 +213,23 @@ TEST(RemeshStage, RidgeMergesRefusedByTheLinkConditionAreUnlinkedFirst) {
   EXPECT_GE(stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
 }
 
+// Label 5's worst triangle at 0.1% (0.276) was a needle whose smooth vertex lies 0.043 mm from a
+// ridge vertex, at ε = 0.055 mm: moving it to its ideal point was refused by the input envelope
+// (a feature of the input narrower than the triangle), and the repair tried no shorter move. A
+// quarter or half of the way is now tried too.
+TEST(RemeshStage, RepairMovesShorterWhereTheEnvelopeRefusesTheFullStep) {
+  const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
+  if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
+  testing::TemporaryDirectory folder;
+  const CaseRun run = run_surface_to_remesh_case(folder, "label5", image,
+                                                 "surface: {labels: [5], largest_component: true}\n"
+                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
+  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
+  const auto& stage = run.last_stage;
+  expect_remesh_promises_kept(stage);
+  EXPECT_GE(stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
+}
+
 // Corner proximity is on by default; where the points it adds on the smooth support grow a label's
 // area past the stage's 1% bound (the frog's label 4 at 0.5%: +1.57% against the chordal geometric
 // mesh), the stage meshes again without it, says so and keeps its promises. Measured: 653k

@@ -771,7 +771,8 @@ class Remesher {
   // triangle below the floor).
   bool try_collapse_to_middle(Corner c, bool short_edge = false);
   bool try_flip(Corner c, double required_gain);
-  bool try_relocate(VertexId v, TriangleId toward = TriangleId::invalid());
+  // persist: on a refusal, try the shorter steps that also gain (the repair pass).
+  bool try_relocate(VertexId v, TriangleId toward = TriangleId::invalid(), bool persist = false);
   // The ridge merge of c's edge after flipping away the edges that make the link condition refuse it.
   bool try_unlink_and_merge(Corner c);
   // To `fraction` of the line's path between v's two line neighbours (the middle by default).
@@ -1284,7 +1285,7 @@ bool Remesher<Kind>::try_flip(Corner c, double required_gain) {
 }
 
 template <class Kind>
-bool Remesher<Kind>::try_relocate(VertexId v, TriangleId toward) {
+bool Remesher<Kind>::try_relocate(VertexId v, TriangleId toward, bool persist) {
   operation_ = 3;
   if (mesh_.vertex_tags(v) & (kFixedVertexTags | kLineVertexTags)) return false;
   gather_ball(v, ball_);
@@ -1321,27 +1322,27 @@ bool Remesher<Kind>::try_relocate(VertexId v, TriangleId toward) {
   // A cheap first look, in the tangent plane with v's metric: most vertices of a settled mesh do
   // not gain, and the projection onto the support costs more than this.
   // Where the full step does not gain (the mean of the ideal points can be a compromise that
-  // leaves the worst triangle as it is), half and a quarter of it are tried.
-  {
-    const Vector3 step = target - p;
-    bool gains = false;
-    for (const double fraction : {1.0, 0.5, 0.25}) {
-      target = p + fraction * step;
-      double tangent_min_quality = 1.0;
-      for (std::uint32_t t : ball_) tangent_min_quality = std::min(tangent_min_quality, quality_of(candidate_of(TriangleId(t), v, target)));
-      if (tangent_min_quality > kRelocationGain * old_min_quality) {
-        gains = true;
-        break;
-      }
-    }
-    if (!gains) return false;
-  }
-  const ClosestPoint closest = support_.closest_point(target, TriangleId(hint_[v.index()]));
-  const Vector3 moved_to = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
-  if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
+  // leaves the worst triangle as it is), half and a quarter of it are tried. With `persist` (the
+  // repair pass) a shorter step that gains is also tried when a longer one was refused by the
+  // checks: near a feature of the input narrower than the triangle, the envelope may hold the
+  // vertex to a fraction of the way.
+  const Vector3 step = target - p;
   const double cone = cone_of(ball_);  // before v takes its new normal
-  return try_move(v, moved_to, metric_at(closest.on_support), closest.on_support.normal, closest.on_support.triangle.index(),
-                  old_min_quality, cone);
+  for (const double fraction : {1.0, 0.5, 0.25}) {
+    target = p + fraction * step;
+    double tangent_min_quality = 1.0;
+    for (std::uint32_t t : ball_) tangent_min_quality = std::min(tangent_min_quality, quality_of(candidate_of(TriangleId(t), v, target)));
+    if (!(tangent_min_quality > kRelocationGain * old_min_quality)) continue;
+    const ClosestPoint closest = support_.closest_point(target, TriangleId(hint_[v.index()]));
+    const Vector3 moved_to = within_flat_envelope(closest.on_support.position, closest.on_support.triangle);
+    if (squared_norm(moved_to - p) < 1e-12 * epsilon_squared_) return false;
+    if (try_move(v, moved_to, metric_at(closest.on_support), closest.on_support.normal, closest.on_support.triangle.index(),
+                 old_min_quality, cone)) {
+      return true;
+    }
+    if (!persist) return false;
+  }
+  return false;
 }
 
 template <class Kind>
@@ -1551,7 +1552,7 @@ std::size_t Remesher<Kind>::repair_pass() {
         // (the mean of the ball's ideal points can leave the worst one as it is). Measured over
         // the 28 rows of the default tables: triangles below 0.3, 185 -> 180 (the brain at 0.5%
         // 25 -> 18, at 0.1% 35 -> 37), worst triangles unchanged.
-        repaired = try_relocate(corner_vertex) || try_relocate(corner_vertex, TriangleId(t));
+        repaired = try_relocate(corner_vertex, TriangleId::invalid(), true) || try_relocate(corner_vertex, TriangleId(t), true);
       }
     }
     // Insertion: split the longest edge (on a feature line, at the line's curve) when no new
