@@ -154,9 +154,10 @@ TEST_P(RealBrain, IsoSurfaceBecomesAUnitMeshWithinTheBound) {
   // and 0.191). The worst triangle moves with the geometric mesh, so it is not asserted. The
   // geometric mesh is made at the simplifier's smallest floor (0.2), whose needles and caps these
   // repairs are for: at the floor a remeshed case gets by default (0.5), the isotropic run made no
-  // double cap fold (measured, seventeenth session).
+  // double cap fold (measured, seventeenth session). Since the repair's moves also try shorter
+  // steps (twenty-first session) the brain needs no double cap fold either: the frog's label 13
+  // exercises it (RidgeMergesRefusedByTheLinkConditionAreUnlinkedFirst).
   if (!anisotropic) {
-    EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
     EXPECT_GT(stage["remeshing"]["chord_splits"].get<std::size_t>(), 0u);
   }
   const auto& unit = stage["remeshing"]["output_in_metric"];
@@ -210,6 +211,8 @@ TEST(RemeshStage, RidgeMergesRefusedByTheLinkConditionAreUnlinkedFirst) {
   const auto& stage = run.last_stage;
   expect_remesh_promises_kept(stage);
   EXPECT_GT(stage["remeshing"]["unlinked_merges"].get<std::size_t>(), 0u);
+  // Two caps leaning on one ridge edge from both sides, folded onto it together.
+  EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
   EXPECT_GE(stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
 }
 
