@@ -195,6 +195,19 @@ TEST(RemeshStage, LiverCapsAreFoldedOntoTheirRidgesAndRidgeSliversMerged) {
   EXPECT_EQ(stage["checks"]["components"].get<int>(), 1);
 }
 
+// One frog organ at 0.1% through the config with the defaults: every promise kept and no triangle
+// below issue 5's 0.3. Returns the remesh stage's report.
+nlohmann::json frog_organ_at_a_tenth_of_a_percent(const testing::TemporaryDirectory& folder, const std::filesystem::path& image, int label) {
+  const CaseRun run = run_surface_to_remesh_case(folder, "label" + std::to_string(label), image,
+                                                 "surface: {labels: [" + std::to_string(label) + "], largest_component: true}\n"
+                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
+  EXPECT_EQ(run.result.exit_code, 0) << run.result.output;
+  if (run.result.exit_code != 0) return nlohmann::json::object();
+  expect_remesh_promises_kept(run.last_stage);
+  EXPECT_GE(run.last_stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
+  return run.last_stage;
+}
+
 // The frog's label 13 at 0.1%, through the config with the defaults: its geometric mesh has thin
 // fins folded back within ε, where two ridge lines leave a corner at 6.7° around a sliver (0.200)
 // whose merge the link condition refused (its two ends shared a third neighbour across the fin).
@@ -204,16 +217,11 @@ TEST(RemeshStage, RidgeMergesRefusedByTheLinkConditionAreUnlinkedFirst) {
   const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
-  const CaseRun run = run_surface_to_remesh_case(folder, "label13", image,
-                                                 "surface: {labels: [13], largest_component: true}\n"
-                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
-  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
-  const auto& stage = run.last_stage;
-  expect_remesh_promises_kept(stage);
+  const nlohmann::json stage = frog_organ_at_a_tenth_of_a_percent(folder, image, 13);
+  ASSERT_TRUE(stage.contains("remeshing"));
   EXPECT_GT(stage["remeshing"]["unlinked_merges"].get<std::size_t>(), 0u);
   // Two caps leaning on one ridge edge from both sides, folded onto it together.
   EXPECT_GT(stage["remeshing"]["double_cap_folds"].get<std::size_t>(), 0u);
-  EXPECT_GE(stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
 }
 
 // Label 5's worst triangle at 0.1% (0.276) was a needle whose smooth vertex lies 0.043 mm from a
@@ -224,13 +232,7 @@ TEST(RemeshStage, RepairMovesShorterWhereTheEnvelopeRefusesTheFullStep) {
   const auto image = testing::shared_data("volumes/vtkdata_frog/frogtissue.mhd");
   if (image.empty()) GTEST_SKIP() << "../shared/data is absent";
   testing::TemporaryDirectory folder;
-  const CaseRun run = run_surface_to_remesh_case(folder, "label5", image,
-                                                 "surface: {labels: [5], largest_component: true}\n"
-                                                 "simplify: {hausdorff_relative: 0.001}\nremesh: {hausdorff_relative: 0.001}\n");
-  ASSERT_EQ(run.result.exit_code, 0) << run.result.output;
-  const auto& stage = run.last_stage;
-  expect_remesh_promises_kept(stage);
-  EXPECT_GE(stage["remeshing"]["output_in_metric"]["min_quality"].get<double>(), 0.3);
+  EXPECT_TRUE(frog_organ_at_a_tenth_of_a_percent(folder, image, 5).contains("remeshing"));
 }
 
 // Corner proximity is on by default; where the points it adds on the smooth support grow a label's
