@@ -67,10 +67,6 @@ class SectionFlags {
     for (const KeyDescriptor* key : section_keys(section)) {
       if (std::find(skip.begin(), skip.end(), key->name) != skip.end()) continue;
       std::string help(key->help);
-      // On the command line a relative path is taken from the current folder, not a config's.
-      for (std::size_t at; (at = help.find("Relative to the config file")) != std::string::npos;) {
-        help.replace(at, std::string_view("Relative to the config file").size(), "Relative to the current folder");
-      }
       if (!key->unit.empty()) help += " [" + std::string(key->unit) + "]";
       if (!std::holds_alternative<std::monostate>(key->default_value)) help += " (default " + format_value(key->default_value) + ")";
       if (key->type == ValueType::kBool) {
@@ -271,17 +267,10 @@ int info_command(const std::string& path) {
     double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
     std::size_t not_sizes = 0;
     for (std::size_t v = 0; v < solution.size(); ++v) {
-      std::array<double, 2> range{};
-      if (solution.kind == VertexSolution::Kind::kScalar) {
-        range = {solution.scalars[v], solution.scalars[v]};
-      } else {
-        const SymmetricEigen e = eigen_decomposition(solution.tensors[v]);
-        if (!(e.values[0] > 0.0) || !std::isfinite(e.values[2])) {
-          ++not_sizes;
-          continue;
-        }
-        range = {1.0 / std::sqrt(e.values[2]), 1.0 / std::sqrt(e.values[0])};
-      }
+      // A tensor that is not positive definite gives a size that is not a positive number.
+      const std::array<double, 2> range = solution.kind == VertexSolution::Kind::kScalar
+                                              ? std::array<double, 2>{solution.scalars[v], solution.scalars[v]}
+                                              : size_range(solution.tensors[v]);
       if (!(range[0] > 0.0) || !std::isfinite(range[1])) {
         ++not_sizes;
         continue;

@@ -41,7 +41,7 @@ const std::vector<KeyDescriptor>& table() {
        "Input file: a label map or grey image (.nii, .nii.gz, .mha, .mhd, .nrrd, .nhdr, .vtk, or a DICOM folder) "
        "or a surface mesh (.stl, .obj, .ply, .off, .vtp, .vtk, .mesh), a slice stack (a folder, a file pattern such "
        "as slices/ct%03d.png or slices/*.tif, a NRRD header naming the slice files) or a slice-contour file "
-       "(.contours text or .vtp polylines; see docs/architecture.md). Relative to the config file. "
+       "(.contours text or .vtp polylines; see docs/architecture.md). "
        "Give either input or phantom.shape.", "INPUT"},
       {"", "input_kind", ValueType::kEnum, "", std::string("auto"), 0, 0, {"auto", "image", "surface", "points", "slices", "contours"},
        "How to read input: auto decides by extension (.vtk is tried as an image first; .xyz, .pts, and a .ply or .off "
@@ -49,7 +49,7 @@ const std::vector<KeyDescriptor>& table() {
        "contours; a file pattern with %, * or ? and a folder of 2D image or raw files are slice stacks; "
        "'slices' also reads a .nhdr or DICOM folder as a stack, 'contours' also a .vtp of polylines).", ""},
       {"", "output_directory", ValueType::kPath, "", std::string("anatomesh_output"), 0, 0, {},
-       "Folder for every case's outputs and report.json. Relative to the config file.", ""},
+       "Folder for every case's outputs and report.json.", ""},
       {"", "stages", ValueType::kStringList, "", Strings{"surface", "smooth", "volume"}, 0, 0,
        {"surface", "smooth", "simplify", "metric", "remesh", "volume"},
        "Stages to run, in this order. 'surface' extracts a surface from an image; for a surface-mesh input "
@@ -186,8 +186,7 @@ const std::vector<KeyDescriptor>& table() {
        "Medit .sol of user sizes (type 1) or metric tensors (type 3; an isotropic run takes each tensor's smallest size), "
        "one per surface vertex in the surface's order (the vertices its triangles use: a vertex of the file that no "
        "triangle uses has none), "
-       "intersected with the geometric metric; sizes below h_min are raised to it (as MMG truncates a given metric). "
-       "Relative to the config file.", ""},
+       "intersected with the geometric metric; sizes below h_min are raised to it (as MMG truncates a given metric).", ""},
       {"metric", "gradation", ValueType::kReal, "", 1.3, 1.0, 1e6, {},
        "Gradation beta (MMG's hgrad): along every edge, sizes grow by at most a factor beta per unit length in "
        "the metric (h_B <= h_A + |AB| ln beta). 1 forces uniform sizes; a huge value leaves the field ungraded.", ""},
@@ -217,7 +216,7 @@ const std::vector<KeyDescriptor>& table() {
       {"remesh", "metric_file", ValueType::kPath, "", {}, 0, 0, {},
        "Medit .sol of user sizes (type 1) or tensors (type 3; an isotropic run takes each tensor's smallest size), one per "
        "vertex of the remesh stage's input (the vertices its triangles use, in their order), intersected "
-       "with the geometric metric (MMG's -sol); sizes below h_min are raised to it. Relative to the config file.", ""},
+       "with the geometric metric (MMG's -sol); sizes below h_min are raised to it.", ""},
       {"remesh", "line_tolerance", ValueType::kReal, "", 0.25, 0.01, 1.0, {},
        "Tolerance of the feature lines (ridges, open boundaries, label interfaces and cap rims) as a fraction of "
        "epsilon: each line vertex's size also comes from the line's own curvature at this tighter tolerance, so that "
@@ -555,7 +554,9 @@ std::string configuration_markdown() {
        << "the others; in the keys outside `cases`, which every case shares, it fails the config.\n"
        << "A bool is true or false (yes/no, on/off and 1/0 are read too, as YAML 1.1 and command lines\n"
        << "write them); a quoted value (\"5\", 'true') is a string, refused where a number or a bool is asked.\n"
-       << "`validate` prints each case's effective configuration as YAML that reads back the same.\n";
+       << "`validate` prints each case's effective configuration as YAML that reads back the same.\n"
+       << "A path (type path) is relative to the config file's folder; given as a flag of a one-shot\n"
+       << "subcommand, to the current folder.\n";
   for (const SectionDescriptor& section : sections()) {
     text << "\n## " << (section.name.empty() ? "Top level" : "`" + std::string(section.name) + "`") << "\n\n"
          << section.help << "\n\n"

@@ -865,32 +865,16 @@ CaseResult run_case(const CaseConfig& config, const Logger& logger) {
   report["case"] = result.name;
   report["config"] = config.to_json();
   report["stages"] = nlohmann::json::array();
-  if (!config.invalid.empty()) {
-    // Its keys were refused when the config was read: nothing to run. Its folder gets the report
-    // that says so (a probe found only a console line), and loses an earlier run's outputs, which
-    // the report would otherwise stand beside.
-    result.success = false;
-    result.error = config.invalid;
-    report["success"] = false;
-    report["error"] = result.error;
-    report["failed_stage"] = "config";
-    report["outputs"] = nlohmann::json::array();
-    try {
-      std::filesystem::create_directories(result.output_directory);
-      nlohmann::json stale = nlohmann::json::array();
-      for (const auto& removed : remove_earlier_outputs(config, result.output_directory)) {
-        if (removed.filename() != "report.json") stale.push_back(removed.string());
-      }
-      if (!stale.empty()) report["stale_outputs_removed"] = stale;
-      write_json_atomically(report, result.output_directory / "report.json");
-    } catch (const std::exception& error) {
-      result.error += std::string("; could not write report.json: ") + error.what();
-    }
-    return result;
-  }
   const Stopwatch total;
   std::string current_stage = "read";  // named in the report when the case fails
   try {
+    // Keys refused when the config was read: nothing to run. The case fails as any other, so its
+    // folder gets the report that says why (a probe found only a console line) and loses an
+    // earlier run's outputs, which that report would otherwise stand beside.
+    if (!config.invalid.empty()) {
+      current_stage = "config";
+      throw Error(config.invalid);
+    }
     // Outputs that cannot be written fail the case now, not after its meshing: a file where the
     // OpenFOAM case folder or a mesh file is to go (a folder in its place).
     current_stage = "write";

@@ -123,13 +123,14 @@ class BinarySource {
     T result;
     std::memcpy(&result, bytes_.data() + position_, sizeof(T));
     position_ += sizeof(T);
-    if (swap_) {
-      unsigned char raw[sizeof(T)];
-      std::memcpy(raw, &result, sizeof(T));
-      std::reverse(raw, raw + sizeof(T));
-      std::memcpy(&result, raw, sizeof(T));
-    }
-    return result;
+    return swap_ ? swapped(result) : result;
+  }
+  // The int 1 after the format line, in the writer's byte order: it sets the order to read in.
+  void read_byte_order_mark() {
+    const auto one = value<std::int32_t>("the byte-order mark");
+    if (one == 1) return;
+    if (swapped(one) != 1) error("the byte-order mark of $MeshFormat is not 1 in either byte order");
+    swap_ = true;
   }
   std::int64_t tag(const char* what) { return value<std::int32_t>(what); }
   std::int64_t wide_tag(const char* what) { return static_cast<std::int64_t>(value<std::uint64_t>(what)); }
@@ -159,12 +160,20 @@ class BinarySource {
     if (bytes > bytes_.size() - position_) error("the file ends inside $Elements");
     position_ += bytes;
   }
-  void set_swap(bool swap) { swap_ = swap; }
   [[noreturn]] void error(const std::string& message) const {
     fail(path_, "binary MSH, byte " + std::to_string(position_) + ": " + message);
   }
 
  private:
+  template <class T>
+  static T swapped(T value) {
+    unsigned char raw[sizeof(T)];
+    std::memcpy(raw, &value, sizeof(T));
+    std::reverse(raw, raw + sizeof(T));
+    std::memcpy(&value, raw, sizeof(T));
+    return value;
+  }
+
   std::string_view bytes_;
   std::size_t position_;
   const std::filesystem::path& path_;
@@ -296,19 +305,11 @@ TetMesh read_gmsh(const std::filesystem::path& path) {
   const std::int64_t data_size = scanner.next_integer("data size");
   if (file_type == 1) {
     if (data_size != 8) scanner.fail_at_line("binary MSH with a data size of " + std::to_string(data_size) + " is not supported (8 is)");
-    // After the format line, the int 1 in the writer's byte order.
-    std::size_t line_start = bytes.find("$MeshFormat") + std::string_view("$MeshFormat").size();
-    while (line_start < bytes.size() && (bytes[line_start] == '\r' || bytes[line_start] == '\n' || bytes[line_start] == ' ')) ++line_start;
-    const std::size_t line_end = bytes.find('\n', line_start);
-    if (line_end == std::string::npos) fail(path, "binary MSH: $MeshFormat ends early");
-    BinarySource source(bytes, line_end + 1, path);
-    const std::int32_t one = source.value<std::int32_t>("the byte-order mark");
-    if (one != 1) {
-      source.set_swap(true);
-      BinarySource swapped(bytes, line_end + 1, path);
-      swapped.set_swap(true);
-      if (swapped.value<std::int32_t>("the byte-order mark") != 1) source.error("the byte-order mark of $MeshFormat is not 1 in either byte order");
-    }
+    // Past the two text lines the scanner read ("$MeshFormat", then the format line), the mark.
+    BinarySource source(bytes, bytes.find("$MeshFormat"), path);
+    source.section();
+    source.section();
+    source.read_byte_order_mark();
     source.expect_end("$MeshFormat");
     return read_sections(source, path);
   }

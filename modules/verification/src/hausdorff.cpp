@@ -95,13 +95,6 @@ std::vector<Ball> enclosing_balls(const std::vector<Triangle>& triangles) {
   return balls;
 }
 
-// Samples are measured in tiles: runs of consecutive samples (a triangle's grid taken block by
-// block, small triangles one after another) whose bounding box stays within kTileSpan sample
-// spacings, and at most kTileSamples of them. Every sample p of a tile is within u + |p - p0| of the other surface, where u is
-// the distance from the tile's first sample p0 to any one triangle (the distance is
-// 1-Lipschitz); so p's nearest triangle meets the tile's box grown by u + R (R the tile's reach
-// from p0), and the exact minimum over the triangles that meet that box is p's exact distance.
-// One box query per tile instead of one nearest-point search per sample.
 // The triangles of the other surface whose bounding boxes meet a box: a superset of those the
 // box meets, which leaves each sample's minimum exact, found without CGAL's exact box-triangle
 // test (that test was a third of this measurement's instructions on the frog liver's
@@ -117,6 +110,13 @@ struct BoxOverlapTraversal {
   bool do_intersect(const CGAL::Bbox_3& box, const Node& node) const { return CGAL::do_overlap(box, node.bbox()); }
 };
 
+// Samples are measured in tiles: runs of consecutive samples (a triangle's grid taken block by
+// block, small triangles one after another) whose bounding box stays within kTileSpan sample
+// spacings, and at most kTileSamples of them. Every sample p of a tile is within u + |p - p0| of the other surface, where u is
+// the distance from the tile's first sample p0 to any one triangle (the distance is
+// 1-Lipschitz); so p's nearest triangle meets the tile's box grown by u + R (R the tile's reach
+// from p0), and the exact minimum over the triangles that meet that box is p's exact distance.
+// One box query per tile instead of one nearest-point search per sample.
 constexpr int kTileDivisions = 4;
 constexpr double kTileSpan = 3.0;
 constexpr std::size_t kMostCandidates = 256;

@@ -36,10 +36,6 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
-}  // namespace
-
-namespace {
-
 // The checks over a triangle list: indices into `positions`, `live.ids` naming the triangles in
 // the examples.
 SurfaceCheckReport check_triangle_list(std::span<const Vector3> positions, const verification_detail::LiveTriangles& live) {
