@@ -92,6 +92,18 @@ TEST(GmshIo, NonPositiveLabelsGetFreshPhysicalTags) {
   EXPECT_EQ(regions, (std::set<std::int32_t>{1, 2}));
 }
 
+// The single-tetrahedron files below: four points, the tetrahedron (0, 1, 2, 3) with `region`,
+// and one boundary triangle (0, 2, 1) with `face_id`.
+void expect_one_tetrahedron_and_one_face(const TetMesh& mesh, std::int32_t region, std::int32_t face_id) {
+  ASSERT_EQ(mesh.points.size(), 4u);
+  ASSERT_EQ(mesh.tetrahedra.size(), 1u);
+  EXPECT_EQ(mesh.tetrahedra[0], (std::array<std::uint32_t, 4>{0, 1, 2, 3}));
+  EXPECT_EQ(mesh.region_labels[0], region);
+  ASSERT_EQ(mesh.boundary_triangles.size(), 1u);
+  EXPECT_EQ(mesh.boundary_triangles[0], (std::array<std::uint32_t, 3>{0, 2, 1}));
+  EXPECT_EQ(mesh.boundary_labels[0], face_id);
+}
+
 TEST(GmshIo, ReadsForeignFileWithSparseTagsOtherElementsAndEntityFallback) {
   TemporaryDirectory folder;
   const auto path = folder / "foreign.msh";
@@ -109,13 +121,7 @@ TEST(GmshIo, ReadsForeignFileWithSparseTagsOtherElementsAndEntityFallback) {
                   "3 7 4 1\n4 10 20 30 40\n$EndElements\n"
                   "$NodeData\n1\n\"pressure\"\n$EndNodeData\n");
   const TetMesh mesh = read_volume(path);
-  ASSERT_EQ(mesh.points.size(), 4u);
-  ASSERT_EQ(mesh.tetrahedra.size(), 1u);
-  EXPECT_EQ(mesh.tetrahedra[0], (std::array<std::uint32_t, 4>{0, 1, 2, 3}));
-  EXPECT_EQ(mesh.region_labels[0], 42);
-  ASSERT_EQ(mesh.boundary_triangles.size(), 1u);
-  EXPECT_EQ(mesh.boundary_triangles[0], (std::array<std::uint32_t, 3>{0, 2, 1}));
-  EXPECT_EQ(mesh.boundary_labels[0], 3);
+  ASSERT_NO_FATAL_FAILURE(expect_one_tetrahedron_and_one_face(mesh, 42, 3));
   EXPECT_EQ(mesh.points[3], (Vector3{0, 0, 1}));
 }
 
@@ -173,16 +179,11 @@ TEST(GmshIo, ReadsBinaryMsh41InEitherByteOrder) {
   TemporaryDirectory folder;
   for (const bool other_byte_order : {false, true}) {
     write_text_file(folder / "binary.msh", binary_msh(other_byte_order));
+    SCOPED_TRACE(other_byte_order ? "the other byte order" : "native byte order");
     const TetMesh read = read_volume(folder / "binary.msh");
-    ASSERT_EQ(read.points.size(), 4u) << other_byte_order;
+    ASSERT_NO_FATAL_FAILURE(expect_one_tetrahedron_and_one_face(read, 7, 5));
     EXPECT_EQ(read.points[1], (Vector3{1.5, 0.0, 0.0}));
     EXPECT_EQ(read.points[3], (Vector3{0.0, 0.0, 1.5}));
-    ASSERT_EQ(read.tetrahedra.size(), 1u);
-    EXPECT_EQ(read.tetrahedra[0], (std::array<std::uint32_t, 4>{0, 1, 2, 3}));
-    EXPECT_EQ(read.region_labels[0], 7);
-    ASSERT_EQ(read.boundary_triangles.size(), 1u);
-    EXPECT_EQ(read.boundary_triangles[0], (std::array<std::uint32_t, 3>{0, 2, 1}));
-    EXPECT_EQ(read.boundary_labels[0], 5);
   }
   // Cut inside the nodes: an error naming the file.
   std::string cut = binary_msh(false);

@@ -164,30 +164,53 @@ TEST(Cli, InfoChecksASurfaceNoMeshCanHold) {
   EXPECT_FALSE(info["checks"]["manifold"].get<bool>()) << result.output;
 }
 
+// The unit octahedron, for the small OFF files of the tests below: its corners and its outward
+// triangles.
+constexpr double kOctahedronCorners[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+constexpr int kOctahedronFaces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+
+std::string point_text(double x, double y, double z) { return std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n"; }
+std::string triangle_text(int a, int b, int c) { return "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n"; }
+
+// The octahedron as OFF text; `inside_out` turns every triangle round, `unused_vertex` lists a
+// seventh vertex that no triangle uses.
+std::string octahedron_off(bool inside_out = false, bool unused_vertex = false) {
+  std::string text = "OFF\n" + std::to_string(unused_vertex ? 7 : 6) + " 8 0\n";
+  for (const auto& corner : kOctahedronCorners) text += point_text(corner[0], corner[1], corner[2]);
+  if (unused_vertex) text += point_text(5, 5, 5);
+  for (const auto& face : kOctahedronFaces) text += inside_out ? triangle_text(face[0], face[2], face[1]) : triangle_text(face[0], face[1], face[2]);
+  return text;
+}
+
+// A Medit .sol of `count` vertices of `type` (1: a size; 3: a symmetric tensor), each with `values`.
+std::string medit_solution(int count, int type, const std::string& values) {
+  std::string text = "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n" + std::to_string(count) + "\n1 " + std::to_string(type) + "\n";
+  for (int v = 0; v < count; ++v) text += values + "\n";
+  return text + "End\n";
+}
+
 // A probe gave the surface stages a triangle soup (no vertex shared: every size went to h_min,
 // with no word) and two closed surfaces sharing one vertex (kept, non-manifold in the output, no
 // word): both are meshed as they are, and the user is told.
 TEST(Cli, SurfaceStagesWarnOfASoupAndOfANonManifoldVertex) {
   TemporaryDirectory folder;
-  // An octahedron, each of its 8 triangles with its own three vertices.
-  const double corners[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  const int faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  // The octahedron, each of its 8 triangles with its own three vertices.
   std::string soup = "OFF\n24 8 0\n", shared = "OFF\n11 16 0\n";
-  for (const auto& face : faces) {
-    for (const int corner : face) soup += std::to_string(corners[corner][0]) + " " + std::to_string(corners[corner][1]) + " " + std::to_string(corners[corner][2]) + "\n";
+  for (const auto& face : kOctahedronFaces) {
+    for (const int corner : face) soup += point_text(kOctahedronCorners[corner][0], kOctahedronCorners[corner][1], kOctahedronCorners[corner][2]);
   }
-  for (int f = 0; f < 8; ++f) soup += "3 " + std::to_string(3 * f) + " " + std::to_string(3 * f + 1) + " " + std::to_string(3 * f + 2) + "\n";
+  for (int f = 0; f < 8; ++f) soup += triangle_text(3 * f, 3 * f + 1, 3 * f + 2);
   write_text_file(folder.path() / "soup.off", soup);
   // Two octahedra touching at one vertex: the first's (1, 0, 0) is the second's (-1, 0, 0).
   for (int copy = 0; copy < 2; ++copy) {
     for (int corner = 0; corner < 6; ++corner) {
       if (copy == 1 && corner == 1) continue;
-      shared += std::to_string(corners[corner][0] + 2.0 * copy) + " " + std::to_string(corners[corner][1]) + " " + std::to_string(corners[corner][2]) + "\n";
+      shared += point_text(kOctahedronCorners[corner][0] + 2.0 * copy, kOctahedronCorners[corner][1], kOctahedronCorners[corner][2]);
     }
   }
   const auto index = [](int copy, int corner) { return copy == 0 ? corner : (corner == 1 ? 0 : 6 + (corner == 0 ? 0 : corner - 1)); };
   for (int copy = 0; copy < 2; ++copy) {
-    for (const auto& face : faces) shared += "3 " + std::to_string(index(copy, face[0])) + " " + std::to_string(index(copy, face[1])) + " " + std::to_string(index(copy, face[2])) + "\n";
+    for (const auto& face : kOctahedronFaces) shared += triangle_text(index(copy, face[0]), index(copy, face[1]), index(copy, face[2]));
   }
   write_text_file(folder.path() / "touching.off", shared);
   CommandResult result = run_cli("metric soup.off -o soup.sol", folder.path());
@@ -198,9 +221,7 @@ TEST(Cli, SurfaceStagesWarnOfASoupAndOfANonManifoldVertex) {
   EXPECT_NE(result.output.find("1 non-manifold vertex"), std::string::npos) << result.output;
   EXPECT_EQ(result.output.find("triangle soup"), std::string::npos) << result.output;
   // The octahedron turned inside out.
-  std::string inward = "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n";
-  for (const auto& face : faces) inward += "3 " + std::to_string(face[0]) + " " + std::to_string(face[2]) + " " + std::to_string(face[1]) + "\n";
-  write_text_file(folder.path() / "inward.off", inward);
+  write_text_file(folder.path() / "inward.off", octahedron_off(true));
   result = run_cli("metric inward.off -o inward.sol", folder.path());
   EXPECT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("face inward"), std::string::npos) << result.output;
@@ -229,12 +250,8 @@ TEST(Cli, RemeshNamesTheEdgesTheToleranceKeepsShorterThanHMin) {
 TEST(Cli, UserMetricsNameDroppedVerticesAndAreNotOverwritten) {
   TemporaryDirectory folder;
   // An octahedron, and a seventh vertex that no triangle uses.
-  write_text_file(folder.path() / "octahedron.off",
-                  "OFF\n7 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n5 5 5\n"
-                  "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n");
-  std::string sizes = "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n7\n1 1\n";
-  for (int v = 0; v < 7; ++v) sizes += "0.5\n";
-  write_text_file(folder.path() / "seven.sol", sizes + "End\n");
+  write_text_file(folder.path() / "octahedron.off", octahedron_off(false, true));
+  write_text_file(folder.path() / "seven.sol", medit_solution(7, 1, "0.5"));
   CommandResult result = run_cli("metric octahedron.off -o out.sol --size-file seven.sol", folder.path());
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_NE(result.output.find("1 of those vertices are used by no triangle"), std::string::npos) << result.output;
@@ -254,11 +271,8 @@ TEST(Cli, UserMetricsNameDroppedVerticesAndAreNotOverwritten) {
   EXPECT_DOUBLE_EQ(sol["size_range_mm"][0].get<double>(), 0.5);
   // Tensors that are not positive definite, refused by metric and remesh, were taken by the volume
   // stage by their smallest eigenvalue's size.
-  write_text_file(folder.path() / "six.off", "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n"
-                                             "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n");
-  std::string indefinite = "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n6\n1 3\n";
-  for (int v = 0; v < 6; ++v) indefinite += "1 0 -1 0 0 -1\n";
-  write_text_file(folder.path() / "indefinite.sol", indefinite + "End\n");
+  write_text_file(folder.path() / "six.off", octahedron_off());
+  write_text_file(folder.path() / "indefinite.sol", medit_solution(6, 3, "1 0 -1 0 0 -1"));
   result = run_cli("volume six.off -o six.vtu --surface-metric indefinite.sol", folder.path());
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_NE(result.output.find("not positive definite"), std::string::npos) << result.output;
